@@ -1,0 +1,59 @@
+cmake_minimum_required(VERSION 3.16)
+project(BundleExplorer VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# BE_CORE_ONLY builds the VTK-free library with its unit tests and fuzzers, without ParaView:
+# the sanitizer and fuzz builds use it.
+option(BE_CORE_ONLY "Build only the VTK-free library, unit tests and fuzz targets" OFF)
+option(BE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(BE_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+include(CTest)
+
+if(BE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# libzip's CMake config wants the zipcmp tools; pkg-config needs only libzip-dev.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
+find_package(Eigen3 REQUIRED NO_MODULE)
+if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+endif()
+
+add_subdirectory(Plugin/Core)
+
+if(NOT BE_CORE_ONLY)
+  # Only the server-side components: pvserver/pvbatch builds must not need Qt.
+  find_package(ParaView REQUIRED COMPONENTS RemotingCore RemotingServerManager RemotingViews)
+  include(GNUInstallDirs)
+  set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}")
+  set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
+  set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
+
+  # paraview.plugin lives in Plugin/: paraview_plugin_build() add_subdirectory()s the folder
+  # that holds it, which cannot be this one.
+  paraview_plugin_scan(
+    PLUGIN_FILES "${CMAKE_CURRENT_SOURCE_DIR}/Plugin/paraview.plugin"
+    PROVIDES_PLUGINS plugins
+    ENABLE_BY_DEFAULT ON)
+  paraview_plugin_build(
+    RUNTIME_DESTINATION "${CMAKE_INSTALL_BINDIR}"
+    LIBRARY_DESTINATION "${CMAKE_INSTALL_LIBDIR}"
+    LIBRARY_SUBDIRECTORY "paraview-${ParaView_VERSION_MAJOR}.${ParaView_VERSION_MINOR}/plugins"
+    PLUGINS ${plugins}
+    DISABLE_XML_DOCUMENTATION ON)
+  set(BE_PLUGIN_DIR
+    "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/paraview-${ParaView_VERSION_MAJOR}.${ParaView_VERSION_MINOR}/plugins/BundleExplorer")
+endif()
+
+if(BUILD_TESTING)
+  add_subdirectory(Testing)
+endif()

@@ -1,0 +1,52 @@
+// Readers and writers for TrackVis .trk, MRtrix .tck and TRX .trx. All readers validate every
+// header field against the real file/buffer size before allocating and throw be::FormatError
+// (message names the file and the problem) on bad input.
+#pragma once
+#include "be/Tractogram.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+namespace be {
+
+struct TractogramReadOptions {
+  /// Streamlines with fewer points are dropped (counted in ReadReport). Zero-length
+  /// streamlines are always dropped.
+  int minPoints = 1;
+  /// Streamlines containing NaN/Inf coordinates are dropped (counted) instead of failing.
+  bool dropNonFinite = true;
+};
+
+/// What a reader skipped or repaired; wrappers turn non-empty reports into warnings.
+struct ReadReport {
+  size_t droppedEmpty = 0;
+  size_t droppedShort = 0;
+  size_t droppedNonFinite = 0;
+  std::string notes; ///< human-readable extra warnings, may be empty
+};
+
+// --- MRtrix .tck (Float32/Float64, LE/BE) ---
+Tractogram readTck(const std::string& path, const TractogramReadOptions& opt = {}, ReadReport* report = nullptr);
+Tractogram readTckBuffer(const uint8_t* data, size_t size, const std::string& name = "<memory>",
+  const TractogramReadOptions& opt = {}, ReadReport* report = nullptr);
+/// Writes Float32LE; per-point/per-streamline arrays are not stored (tck has none).
+void writeTck(const std::string& path, const Tractogram& t);
+
+// --- TrackVis .trk (v1, v2; little or big endian) ---
+Tractogram readTrk(const std::string& path, const TractogramReadOptions& opt = {}, ReadReport* report = nullptr);
+Tractogram readTrkBuffer(const uint8_t* data, size_t size, const std::string& name = "<memory>",
+  const TractogramReadOptions& opt = {}, ReadReport* report = nullptr);
+/// Writes v2 with t.reference (identity 1 mm reference derived from the bounds if invalid);
+/// pointData/cellData with 1 component become scalars/properties (max 10 names each).
+void writeTrk(const std::string& path, const Tractogram& t);
+
+// --- TRX (.trx zip, or an unzipped .trx directory) ---
+Tractogram readTrx(const std::string& path, const TractogramReadOptions& opt = {}, ReadReport* report = nullptr);
+Tractogram readTrxBuffer(const uint8_t* data, size_t size, const std::string& name = "<memory>",
+  const TractogramReadOptions& opt = {}, ReadReport* report = nullptr);
+
+/// Dispatch on extension (.tck, .trk, .trx; case-insensitive).
+Tractogram readTractogram(const std::string& path, const TractogramReadOptions& opt = {}, ReadReport* report = nullptr);
+
+} // namespace be
