@@ -33,6 +33,8 @@ add_subdirectory(Plugin/Core)
 if(NOT BE_CORE_ONLY)
   # Only the server-side components: pvserver/pvbatch builds must not need Qt.
   find_package(ParaView REQUIRED COMPONENTS RemotingCore RemotingServerManager RemotingViews)
+  # ParaView loads plugins as shared libraries.
+  set(BUILD_SHARED_LIBS ON)
   include(GNUInstallDirs)
   set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}")
   set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")

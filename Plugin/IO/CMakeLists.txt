@@ -1,0 +1,15 @@
+set(classes
+  vtkBENIfTIReaderBase
+  vtkBEDWIReader
+  vtkBESHImageReader
+  vtkBETractogramReader
+  vtkBETractogramWriterBase
+  vtkBETckWriter
+  vtkBETrkWriter
+  vtkBEHARDIPhantom)
+
+vtk_module_add_module(BundleExplorer::IO
+  CLASSES ${classes}
+  SOURCES vtkBETractogramConversion.cxx
+  PRIVATE_HEADERS vtkBETractogramConversion.h)
+vtk_module_link(BundleExplorer::IO PRIVATE beCore)
