@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "be/Tractogram.h"
+
 namespace be {
 
 enum class PhantomConfiguration { Crossing = 0, Kissing = 1, Fanning = 2, ThreeWayCrossing = 3 };
@@ -45,6 +47,13 @@ struct PhantomData {
 
 /// Throws std::invalid_argument on out-of-range parameters (message names the parameter).
 PhantomData makePhantom(const PhantomParams& p);
+
+/// Ground-truth streamlines of the same phantom: perBundle fibers per bundle, seeded on a
+/// sunflower pattern over 85% of the bundle's cross-section where it passes the volume centre,
+/// traced both ways along the bundle's true direction field (RK2, step mm; 0 = half a voxel)
+/// until they leave the bundle or the volume. Cell array "Bundle" holds the bundle index.
+/// Deterministic. Throws std::invalid_argument like makePhantom.
+Tractogram makePhantomStreamlines(const PhantomParams& p, int perBundle = 100, double step = 0);
 
 /// Noise-free multi-tensor signal for one direction: S0 * sum_i f_i exp(-b g^T D_i g), D_i with
 /// principal axis e_i and the given eigenvalues (cylindrically symmetric).
