@@ -21,6 +21,11 @@ if(BE_SANITIZE)
 endif()
 
 # libzip's CMake config wants the zipcmp tools; pkg-config needs only libzip-dev.
+if(BE_FUZZ)
+  # Coverage instrumentation for the library the fuzzers exercise.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 find_package(Eigen3 REQUIRED NO_MODULE)

@@ -64,6 +64,12 @@
         <Documentation>Signal-to-noise ratio S0/sigma of the Rician noise (default 25; 0 turns
           noise off).</Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="NumberOfFibers" command="SetNumberOfFibers" number_of_elements="1"
+                         default_values="200">
+        <IntRangeDomain name="range" min="1" max="5000"/>
+        <Documentation>Ground-truth fibers per bundle on the second output (polylines along
+          each bundle's true direction field, cell array "Bundle"). Default 200.</Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="Seed" command="SetSeed" number_of_elements="1" default_values="1">
         <Documentation>Seed of the noise generator: the same seed gives the same data.</Documentation>
       </IntVectorProperty>
@@ -71,6 +77,7 @@
         <Property name="Configuration"/>
         <Property name="CrossingAngle"/>
         <Property name="BundleRadius"/>
+        <Property name="NumberOfFibers"/>
       </PropertyGroup>
       <PropertyGroup label="Volume">
         <Property name="Dimensions"/>
@@ -83,6 +90,8 @@
         <Property name="SNR"/>
         <Property name="Seed"/>
       </PropertyGroup>
+      <OutputPort name="DWI" index="0"/>
+      <OutputPort name="Fibers" index="1"/>
       <Hints>
         <ShowInMenu category="BundleExplorer"/>
       </Hints>

@@ -1,5 +1,28 @@
 include(GoogleTest)
 
+# --- fuzz: libFuzzer targets for each tractogram parser (clang only) -----------------------
+set(BE_FUZZ_SECONDS 60 CACHE STRING "How long each fuzz test runs")
+if(BE_FUZZ)
+  foreach(fmt tck trk trx)
+    add_executable(fuzz_${fmt} Fuzz/fuzz_${fmt}.cpp)
+    target_compile_options(fuzz_${fmt} PRIVATE -fsanitize=fuzzer)
+    target_link_options(fuzz_${fmt} PRIVATE -fsanitize=fuzzer)
+    target_link_libraries(fuzz_${fmt} PRIVATE beCore)
+    # The fuzzer adds what it finds to a corpus in the build tree, seeded from Testing/Fuzz.
+    set(corpus "${CMAKE_CURRENT_BINARY_DIR}/corpus_${fmt}")
+    file(MAKE_DIRECTORY "${corpus}")
+    if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/Fuzz/corpus/${fmt}")
+      file(COPY "${CMAKE_CURRENT_SOURCE_DIR}/Fuzz/corpus/${fmt}/" DESTINATION "${corpus}")
+    endif()
+    add_test(NAME fuzz_${fmt}
+      COMMAND fuzz_${fmt} -max_total_time=${BE_FUZZ_SECONDS} -rss_limit_mb=2048 -timeout=10
+        -print_final_stats=1 "${corpus}")
+    set_tests_properties(fuzz_${fmt} PROPERTIES LABELS fuzz TIMEOUT 600)
+  endforeach()
+  return() # the fuzz build (clang, instrumented) builds nothing else
+endif()
+
+
 # --- unit: GoogleTest on the VTK-free library, no display ---------------------------------
 add_executable(beUnitTests
   Unit/TestTractogramIO.cpp
@@ -14,15 +37,24 @@ target_compile_definitions(beUnitTests PRIVATE
 file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/tmp")
 gtest_discover_tests(beUnitTests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
-# --- fuzz: libFuzzer targets for each tractogram parser (clang only) -----------------------
-if(BE_FUZZ)
-  foreach(fmt tck trk trx)
-    add_executable(fuzz_${fmt} Fuzz/fuzz_${fmt}.cpp)
-    target_compile_options(fuzz_${fmt} PRIVATE -fsanitize=fuzzer)
-    target_link_options(fuzz_${fmt} PRIVATE -fsanitize=fuzzer)
-    target_link_libraries(fuzz_${fmt} PRIVATE beCore)
-  endforeach()
-endif()
+# --- benchmark: reader speed/memory CLI driven by Benchmarks/bench_tractogram_read.py ------
+add_executable(bench_read Benchmarks/bench_read.cpp)
+target_link_libraries(bench_read PRIVATE beCore)
+
+# Independent references for the gradient convention (MRtrix) and the signal model (DIPY).
+set(be_tmp "${CMAKE_CURRENT_BINARY_DIR}/tmp")
+add_test(NAME fslgrad_mrtrix_fixture
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/Python/check_fslgrad_mrtrix.py ${be_tmp}/mrtrix_fixture)
+set_tests_properties(fslgrad_mrtrix_fixture PROPERTIES FIXTURES_SETUP mrtrix_fixture LABELS unit)
+add_test(NAME gradient_matches_mrtrix COMMAND beUnitTests --gtest_filter=GradientTable.MatchesMRtrix)
+set_tests_properties(gradient_matches_mrtrix PROPERTIES FIXTURES_REQUIRED mrtrix_fixture LABELS unit
+  ENVIRONMENT "BE_MRTRIX_FIXTURE_DIR=${be_tmp}/mrtrix_fixture")
+add_test(NAME phantom_export COMMAND beUnitTests --gtest_filter=Phantom.ExportForDipyCheck)
+set_tests_properties(phantom_export PROPERTIES FIXTURES_SETUP phantom_export LABELS unit
+  ENVIRONMENT "BE_PHANTOM_EXPORT=${be_tmp}/phantom_export")
+add_test(NAME phantom_matches_dipy
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/Python/check_phantom_dipy.py ${be_tmp}/phantom_export)
+set_tests_properties(phantom_matches_dipy PROPERTIES FIXTURES_REQUIRED phantom_export LABELS unit)
 
 if(BE_CORE_ONLY)
   return()

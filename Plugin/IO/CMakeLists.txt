@@ -11,5 +11,5 @@ set(classes
 vtk_module_add_module(BundleExplorer::IO
   CLASSES ${classes}
   SOURCES vtkBETractogramConversion.cxx
-  PRIVATE_HEADERS vtkBETractogramConversion.h)
+  PRIVATE_HEADERS vtkBETractogramConversion.h vtkBEImagePiece.h)
 vtk_module_link(BundleExplorer::IO PRIVATE beCore)

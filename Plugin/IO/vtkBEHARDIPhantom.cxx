@@ -1,6 +1,7 @@
 #include "vtkBEHARDIPhantom.h"
 
 #include "be/Phantom.h"
+#include "vtkBETractogramConversion.h"
 
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
@@ -9,11 +10,14 @@
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkNew.h"
+#include "vtkBEImagePiece.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
+#include "vtkPolyData.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkUnsignedCharArray.h"
 
+#include <algorithm>
 #include <cstring>
 
 vtkStandardNewMacro(vtkBEHARDIPhantom);
@@ -36,6 +40,18 @@ vtkSmartPointer<ArrayT> MakeArray(const char* name, int nc, const std::vector<T>
 vtkBEHARDIPhantom::vtkBEHARDIPhantom()
 {
   this->SetNumberOfInputPorts(0);
+  this->SetNumberOfOutputPorts(2);
+}
+
+//------------------------------------------------------------------------------
+int vtkBEHARDIPhantom::FillOutputPortInformation(int port, vtkInformation* info)
+{
+  if (port == 1)
+  {
+    info->Set(vtkDataObject::DATA_TYPE_NAME(), "vtkPolyData");
+    return 1;
+  }
+  return this->Superclass::FillOutputPortInformation(port, info);
 }
 
 //------------------------------------------------------------------------------
@@ -54,8 +70,7 @@ int vtkBEHARDIPhantom::RequestInformation(
   outInfo->Set(vtkDataObject::SPACING(), spacing, 3);
   outInfo->Set(vtkDataObject::ORIGIN(), origin, 3);
   outInfo->Set(vtkAlgorithm::CAN_PRODUCE_SUB_EXTENT(), 1);
-  vtkDataObject::SetPointDataActiveScalarInfo(
-    outInfo, VTK_FLOAT, this->NumberOfB0 + this->NumberOfDirections);
+  outputVector->GetInformationObject(1)->Set(CAN_HANDLE_PIECE_REQUEST(), 1);
   return 1;
 }
 
@@ -66,6 +81,9 @@ int vtkBEHARDIPhantom::RequestData(
   vtkInformation* outInfo = outputVector->GetInformationObject(0);
   vtkImageData* output = vtkImageData::GetData(outInfo);
   output->Initialize();
+  vtkInformation* fibersInfo = outputVector->GetInformationObject(1);
+  vtkPolyData* fibersOut = vtkPolyData::GetData(fibersInfo);
+  fibersOut->Initialize();
 
   be::PhantomParams p;
   p.configuration = static_cast<be::PhantomConfiguration>(this->Configuration);
@@ -88,6 +106,21 @@ int vtkBEHARDIPhantom::RequestData(
     vtkErrorMacro(<< "HARDI phantom: " << e.what());
     return 0;
   }
+  this->UpdateProgress(0.7);
+  try
+  {
+    be::Tractogram t = be::makePhantomStreamlines(p, this->NumberOfFibers);
+    const int piece = fibersInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER());
+    const int npieces =
+      std::max(1, fibersInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES()));
+    const size_t n = t.numStreamlines();
+    vtkBETractogramConversion::ToPolyData(t, n * piece / npieces, n * (piece + 1) / npieces, fibersOut);
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro(<< "HARDI phantom fibers: " << e.what());
+    return 0;
+  }
   this->UpdateProgress(0.8);
 
   vtkNew<vtkImageData> full;
@@ -95,7 +128,7 @@ int vtkBEHARDIPhantom::RequestData(
   full->SetSpacing(d.voxelSize, d.voxelSize, d.voxelSize);
   full->SetOrigin(d.origin.data());
   vtkPointData* pd = full->GetPointData();
-  pd->SetScalars(MakeArray<vtkFloatArray>("DWI", d.numVolumes, d.signal));
+  pd->AddArray(MakeArray<vtkFloatArray>("DWI", d.numVolumes, d.signal));
   pd->AddArray(MakeArray<vtkUnsignedCharArray>("BundleMask", 1, d.bundleMask));
   pd->AddArray(MakeArray<vtkUnsignedCharArray>("FiberCount", 1, d.fiberCount));
   pd->AddArray(MakeArray<vtkFloatArray>("TrueDirections", 9, d.trueDirections));
@@ -123,23 +156,7 @@ int vtkBEHARDIPhantom::RequestData(
   full->GetFieldData()->AddArray(dirs);
   full->GetFieldData()->AddArray(aff);
 
-  int uext[6];
-  outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), uext);
-  const int* wext = full->GetExtent();
-  if (uext[0] <= wext[0] && uext[1] >= wext[1] && uext[2] <= wext[2] && uext[3] >= wext[3] &&
-    uext[4] <= wext[4] && uext[5] >= wext[5])
-  {
-    output->ShallowCopy(full);
-  }
-  else
-  {
-    output->SetExtent(uext);
-    output->SetSpacing(full->GetSpacing());
-    output->SetOrigin(full->GetOrigin());
-    output->GetFieldData()->ShallowCopy(full->GetFieldData());
-    output->GetPointData()->CopyStructuredData(full->GetPointData(), wext, uext);
-    output->GetPointData()->SetActiveScalars("DWI");
-  }
+  vtkBEOutputImagePiece(full, outInfo, output);
   return 1;
 }
 
@@ -158,4 +175,5 @@ void vtkBEHARDIPhantom::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "NumberOfB0: " << this->NumberOfB0 << "\n";
   os << indent << "SNR: " << this->SNR << "\n";
   os << indent << "Seed: " << this->Seed << "\n";
+  os << indent << "NumberOfFibers: " << this->NumberOfFibers << "\n";
 }

@@ -6,6 +6,8 @@
  * ("DWI" point array, "BValues"/"GradientDirections"/"VoxelToRAS" field data), plus ground
  * truth point arrays: "BundleMask" (bit b set where bundle b is), "FiberCount",
  * "TrueDirections" (3 x 3 components: bundle 0, 1, 2; zero where absent) and "Fractions".
+ * Output port 1: ground-truth fibers (polylines along each bundle, cell array "Bundle"),
+ * NumberOfFibers per bundle, for trying the fiber filters and representations without tracking.
  * The signal is seeded: the same parameters give the same bytes.
  */
 #ifndef vtkBEHARDIPhantom_h
@@ -55,6 +57,9 @@ public:
   /// S0/sigma of the Rician noise; 0 turns noise off. Default 25.
   vtkSetClampMacro(SNR, double, 0.0, 1e6);
   vtkGetMacro(SNR, double);
+  /// Ground-truth fibers per bundle on output port 1. Default 200.
+  vtkSetClampMacro(NumberOfFibers, int, 1, 100000);
+  vtkGetMacro(NumberOfFibers, int);
   /// Noise seed. Default 1.
   vtkSetMacro(Seed, int);
   vtkGetMacro(Seed, int);
@@ -65,6 +70,7 @@ protected:
 
   int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int FillOutputPortInformation(int port, vtkInformation* info) override;
 
   int Configuration = CROSSING;
   int Dimensions[3] = { 40, 40, 20 };
@@ -76,6 +82,7 @@ protected:
   int NumberOfB0 = 1;
   double SNR = 25.0;
   int Seed = 1;
+  int NumberOfFibers = 200;
 
 private:
   vtkBEHARDIPhantom(const vtkBEHARDIPhantom&) = delete;

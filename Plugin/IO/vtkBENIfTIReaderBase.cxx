@@ -1,4 +1,5 @@
 #include "vtkBENIfTIReaderBase.h"
+#include "vtkBEImagePiece.h"
 
 #include "vtkCallbackCommand.h"
 #include "vtkCommand.h"
@@ -105,6 +106,11 @@ bool vtkBENIfTIReaderBase::ReadHeader()
     this->HeaderError = std::string(this->FileName) + ": file does not exist";
     return false;
   }
+  if (!S_ISREG(st.st_mode))
+  {
+    this->HeaderError = std::string(this->FileName) + ": not a regular file (a directory?)";
+    return false;
+  }
 
   vtkNew<vtkNIFTIImageReader> reader;
   ErrorCatcher catcher(reader);
@@ -123,6 +129,13 @@ bool vtkBENIfTIReaderBase::ReadHeader()
     return false;
   }
   vtkNIFTIImageHeader* hdr = reader->GetNIFTIHeader();
+  // vtkNIFTIImageReader falls back to Analyze 7.5 when the magic is wrong; nibabel refuses.
+  const std::string magic = hdr->GetMagic() ? hdr->GetMagic() : "";
+  if (magic != "n+1" && magic != "ni1" && magic != "n+2" && magic != "ni2")
+  {
+    this->HeaderError = std::string(this->FileName) + ": not a NIfTI-1/NIfTI-2 file (bad magic)";
+    return false;
+  }
   const int ndim = static_cast<int>(hdr->GetDim(0));
   if (ndim < 3 || ndim > 7)
   {
@@ -355,26 +368,7 @@ int vtkBENIfTIReaderBase::RequestData(
     return 0;
   }
 
-  int uext[6];
-  outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), uext);
-  const int* wext = full->GetExtent();
-  const bool whole = uext[0] <= wext[0] && uext[1] >= wext[1] && uext[2] <= wext[2] &&
-    uext[3] >= wext[3] && uext[4] <= wext[4] && uext[5] >= wext[5];
-  if (whole || uext[0] > uext[1] || uext[2] > uext[3] || uext[4] > uext[5])
-  {
-    output->ShallowCopy(full);
-  }
-  else
-  {
-    // Distributed run: keep only this rank's piece.
-    output->SetExtent(uext);
-    output->SetSpacing(this->Spacing);
-    output->SetOrigin(this->Origin);
-    output->SetDirectionMatrix(this->Direction);
-    output->GetFieldData()->ShallowCopy(full->GetFieldData());
-    output->GetPointData()->CopyStructuredData(full->GetPointData(), wext, uext);
-    output->GetPointData()->SetActiveScalars(this->GetArrayName());
-  }
+  vtkBEOutputImagePiece(full, outInfo, output);
   return 1;
 }
 

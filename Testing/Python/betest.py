@@ -37,12 +37,24 @@ def fail(msg):
     _failures.append(msg)
 
 
+def _release_views():
+    # Tearing down render windows at interpreter exit raised GLXBadContext under Xvfb;
+    # deleting the views first ends the session cleanly.
+    try:
+        from paraview import simple
+        for v in list(simple.GetViews()):
+            simple.Delete(v)
+    except Exception as e:  # never mask the test result
+        print("warning: could not release views:", e, flush=True)
+
+
 def finish():
+    _release_views()
     if _failures:
         print("%d check(s) failed" % len(_failures), flush=True)
         sys.exit(1)
+    # Returning (not sys.exit) lets pvbatch under MPI reach MPI_Finalize on every rank.
     print("all checks passed", flush=True)
-    sys.exit(0)
 
 
 def fetch(proxy):

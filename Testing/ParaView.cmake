@@ -1,0 +1,63 @@
+# Tests that need ParaView: pvpython (API), render (images vs committed baselines),
+# clientserver (real pvserver on loopback) and mpi (2 ranks). All display tests share one
+# Xvfb started by the xvfb_start fixture and stopped by PID by xvfb_stop.
+find_program(BE_PVPYTHON pvpython REQUIRED)
+find_program(BE_PVBATCH pvbatch REQUIRED)
+find_program(BE_MPIEXEC mpiexec)
+set(BE_PYTHON /usr/bin/python3) # Debian's python, with nibabel/DIPY (not the one on PATH)
+
+set(be_state "${CMAKE_CURRENT_BINARY_DIR}/xvfb")
+set(be_out "${CMAKE_CURRENT_BINARY_DIR}/output")
+set(be_harness "${CMAKE_CURRENT_SOURCE_DIR}/harness")
+set(be_py "${CMAKE_CURRENT_SOURCE_DIR}/Python")
+set(be_env
+  "BE_PLUGIN=${BE_PLUGIN_DIR}/BundleExplorer.so"
+  "BE_BASELINE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/Baselines"
+  "BE_OUTPUT_DIR=${be_out}"
+  "BE_XML_DIR=${PROJECT_SOURCE_DIR}/ServerManager"
+  "PYTHONPATH=${be_py}"
+  "OMPI_ALLOW_RUN_AS_ROOT=1"
+  "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
+  "OMPI_MCA_rmaps_base_oversubscribe=1")
+
+add_test(NAME xvfb_start COMMAND ${be_harness}/xvfb.sh start ${be_state})
+set_tests_properties(xvfb_start PROPERTIES FIXTURES_SETUP xvfb LABELS "render;pvpython;clientserver;mpi")
+add_test(NAME xvfb_stop COMMAND ${be_harness}/xvfb.sh stop ${be_state})
+set_tests_properties(xvfb_stop PROPERTIES FIXTURES_CLEANUP xvfb LABELS "render;pvpython;clientserver;mpi")
+
+# be_add_test(NAME label TIMEOUT seconds COMMAND ...): runs on the shared Xvfb.
+function(be_add_test name label timeout)
+  add_test(NAME ${name} COMMAND ${be_harness}/run.sh ${be_state} ${ARGN})
+  set_tests_properties(${name} PROPERTIES
+    LABELS ${label}
+    TIMEOUT ${timeout}
+    FIXTURES_REQUIRED xvfb
+    RESOURCE_LOCK display # concurrent GL contexts on one Xvfb aborted a render test once
+    ENVIRONMENT "${be_env}"
+    WORKING_DIRECTORY ${be_py})
+endfunction()
+
+function(be_add_pvpython name label timeout script)
+  be_add_test(${name} ${label} ${timeout} ${BE_PVPYTHON} --force-offscreen-rendering ${be_py}/${script} ${ARGN})
+endfunction()
+
+# --- pvpython: the public API ---------------------------------------------------------------
+foreach(t plugin_proxies io_nibabel writers bad_input phantom)
+  if(EXISTS ${be_py}/test_${t}.py)
+    be_add_pvpython(pvpython_${t} pvpython 300 test_${t}.py)
+  endif()
+endforeach()
+
+# --- render: fixed window and camera, baselines in Testing/Baselines -------------------------
+be_add_pvpython(render_phantom_builtin render 300 test_render.py builtin)
+be_add_test(render_phantom_pvbatch render 300 ${BE_PVBATCH} --force-offscreen-rendering ${be_py}/test_render.py pvbatch)
+
+# --- clientserver: pvserver on 127.0.0.1, plugin on both sides, server-side rendering --------
+be_add_test(clientserver_render clientserver 300 ${be_harness}/clientserver.sh 1 ${be_py}/test_render.py clientserver)
+
+# --- mpi: 2 ranks, distributed data and IceT compositing, equal to 1 rank ----------------------
+if(BE_MPIEXEC)
+  be_add_test(mpi_pvserver_render mpi 400 ${be_harness}/clientserver.sh 2 ${be_py}/test_render.py mpi)
+  be_add_test(mpi_pvbatch_data mpi 400 ${BE_MPIEXEC} --allow-run-as-root --oversubscribe -np 2
+    ${BE_PVBATCH} --force-offscreen-rendering --symmetric ${be_py}/test_mpi_data.py)
+endif()
