@@ -39,9 +39,12 @@ progress("  %d voxels x %d volumes" % (info.GetNumberOfPoints(),
                                        phantom.PointData["DWI"].GetNumberOfComponents()))
 
 tck = os.path.join(out, "phantom_fibers.tck")
-progress("writing the ground-truth fibers to %s" % tck)
+trk = os.path.join(out, "phantom_fibers.trk")
+progress("writing the ground-truth fibers to %s (MRtrix) and %s (TrackVis)" % (tck, trk))
 SaveData(tck, proxy=OutputPort(phantom, 1))
-fibers = TractogramReader(registrationName="Fibers", FileNames=[tck])
+SaveData(trk, proxy=OutputPort(phantom, 1))
+# The .trk keeps the per-fiber "Bundle" property; read it back as a user would.
+fibers = TractogramReader(registrationName="Fibers", FileNames=[trk])
 fibers.UpdatePipeline()
 progress("  read back %d streamlines, %d points" % (fibers.GetDataInformation().GetNumberOfCells(),
                                                    fibers.GetDataInformation().GetNumberOfPoints()))
@@ -67,7 +70,10 @@ lut.RescaleTransferFunction(0.0, 3.0)
 lut.AutomaticRescaleRangeMode = "Never"
 
 fd = Show(fibers, view)
-ColorBy(fd, ("CELLS", "Bundle") if fibers.CellData.GetArray("Bundle") else None)
+ColorBy(fd, ("CELLS", "Bundle"))
+blut = GetColorTransferFunction("Bundle")
+blut.ApplyPreset("Rainbow Uniform", True)
+blut.RescaleTransferFunction(0.0, 2.0)
 fd.LineWidth = 2.0
 outline = Show(phantom, view)
 outline.SetRepresentationType("Outline")
@@ -84,6 +90,7 @@ progress("wrote %s" % shot)
 view.CameraPosition = [0, 0, 150]
 view.CameraFocalPoint = [0, 0, 0]
 view.CameraViewUp = [0, 1, 0]
+ResetCamera(view)
 Render(view)
 shot = os.path.join(out, "02_crossing_top.png")
 SaveScreenshot(shot, view, ImageResolution=[1024, 768])

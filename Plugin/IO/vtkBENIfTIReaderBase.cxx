@@ -286,7 +286,6 @@ int vtkBENIfTIReaderBase::RequestInformation(
   outInfo->Set(vtkDataObject::ORIGIN(), this->Origin, 3);
   outInfo->Set(vtkDataObject::DIRECTION(), this->Direction, 9);
   outInfo->Set(vtkAlgorithm::CAN_PRODUCE_SUB_EXTENT(), 1);
-  vtkDataObject::SetPointDataActiveScalarInfo(outInfo, VTK_FLOAT, this->NumberOfVolumes);
   return 1;
 }
 
@@ -354,7 +353,9 @@ int vtkBENIfTIReaderBase::RequestData(
   full->SetSpacing(this->Spacing);
   full->SetOrigin(this->Origin);
   full->SetDirectionMatrix(this->Direction);
-  full->GetPointData()->SetScalars(data);
+  // Not the active scalars: ParaView 5.11's plane cutter crashed slicing a many-component
+  // active-scalar array next to other float arrays.
+  full->GetPointData()->AddArray(data);
   vtkNew<vtkDoubleArray> aff;
   aff->SetName("VoxelToRAS");
   aff->SetNumberOfTuples(16);
