@@ -45,6 +45,10 @@ void writeTrk(const std::string& path, const Tractogram& t);
 Tractogram readTrx(const std::string& path, const TractogramReadOptions& opt = {}, ReadReport* report = nullptr);
 Tractogram readTrxBuffer(const uint8_t* data, size_t size, const std::string& name = "<memory>",
   const TractogramReadOptions& opt = {}, ReadReport* report = nullptr);
+/// Writes a stored (uncompressed) zip: header.json from t.reference, positions.3.float32,
+/// offsets.uint64 (NB_STREAMLINES+1 entries, with the NB_VERTICES sentinel of the current spec),
+/// dpv/<name>.<ncomp>.float32 and dps/<name>.<ncomp>.float32.
+void writeTrx(const std::string& path, const Tractogram& t);
 
 /// Dispatch on extension (.tck, .trk, .trx; case-insensitive).
 Tractogram readTractogram(const std::string& path, const TractogramReadOptions& opt = {}, ReadReport* report = nullptr);
