@@ -61,3 +61,9 @@ if(BE_MPIEXEC)
   be_add_test(mpi_pvbatch_data mpi 400 ${BE_MPIEXEC} --allow-run-as-root --oversubscribe -np 2
     ${BE_PVBATCH} --force-offscreen-rendering --symmetric ${be_py}/test_mpi_data.py)
 endif()
+
+# --- gui: the Qt client loads the plugin and uses its proxies ---------------------------------
+find_program(BE_PARAVIEW paraview)
+if(BE_PARAVIEW)
+  be_add_test(gui_plugin pvpython 300 ${be_harness}/gui.sh ${be_py}/test_gui.py)
+endif()

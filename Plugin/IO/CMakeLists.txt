@@ -12,4 +12,5 @@ vtk_module_add_module(BundleExplorer::IO
   CLASSES ${classes}
   SOURCES vtkBETractogramConversion.cxx
   PRIVATE_HEADERS vtkBETractogramConversion.h vtkBEImagePiece.h)
-vtk_module_link(BundleExplorer::IO PRIVATE beCore)
+find_package(ZLIB REQUIRED)
+vtk_module_link(BundleExplorer::IO PRIVATE beCore ZLIB::ZLIB)

@@ -18,6 +18,8 @@
 #include "vtkTemplateAliasMacro.h"
 
 #include <cmath>
+#include <cstdint>
+#include <zlib.h>
 #include <limits>
 #include <sys/stat.h>
 
@@ -135,6 +137,24 @@ bool vtkBENIfTIReaderBase::ReadHeader()
   {
     this->HeaderError = std::string(this->FileName) + ": not a NIfTI-1/NIfTI-2 file (bad magic)";
     return false;
+  }
+  // VTK does not check sizeof_hdr; nibabel warns and MRtrix refuses a wrong one.
+  {
+    gzFile gz = gzopen(this->FileName, "rb");
+    int32_t sizeofHdr = 0;
+    const int got = gz ? gzread(gz, &sizeofHdr, 4) : 0;
+    if (gz)
+    {
+      gzclose(gz);
+    }
+    const uint32_t u = static_cast<uint32_t>(sizeofHdr);
+    const uint32_t swapped = (u >> 24) | ((u >> 8) & 0xff00u) | ((u << 8) & 0xff0000u) | (u << 24);
+    if (got != 4 || !(u == 348 || u == 540 || swapped == 348 || swapped == 540))
+    {
+      this->HeaderError = std::string(this->FileName) + ": sizeof_hdr is " + std::to_string(sizeofHdr) +
+        " (NIfTI-1 needs 348, NIfTI-2 540)";
+      return false;
+    }
   }
   const int ndim = static_cast<int>(hdr->GetDim(0));
   if (ndim < 3 || ndim > 7)

@@ -49,7 +49,8 @@ def _release_views():
 
 
 def finish():
-    _release_views()
+    if not os.environ.get("BE_GUI"):  # the Qt client owns its views
+        _release_views()
     if _failures:
         print("%d check(s) failed" % len(_failures), flush=True)
         sys.exit(1)

@@ -66,9 +66,6 @@ def polylines(pd):
 KNOWN_BUGS = {
     "tck header cut inside a line": "TckFormat.cpp: a header cut short (no END line) is reported as "
                                     "\"unsupported tck datatype 'F'\" instead of a truncated header",
-    "DWI sizeof_hdr 300": "vtkBENIfTIReaderBase: sizeof_hdr != 348 is accepted silently (VTK does not check it; "
-                          "nibabel warns, MRtrix refuses)",
-    "SH sizeof_hdr 300": "same as DWI sizeof_hdr 300",
 }
 xfails, xpasses = [], []
 
