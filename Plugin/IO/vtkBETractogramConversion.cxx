@@ -11,12 +11,15 @@
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
+#include "vtkSmartPointer.h"
 #include "vtkTypeInt32Array.h"
 #include "vtkTypeInt64Array.h"
 
 #include <algorithm>
 #include <cstring>
 #include <limits>
+#include <map>
+#include <mutex>
 #include <numeric>
 
 namespace vtkBETractogramConversion
@@ -40,6 +43,40 @@ void BuildLines(const std::vector<int64_t>& offsets, size_t first, size_t last, 
   T* c = conn->GetPointer(0);
   std::iota(c, c + n, T(0));
   cells->SetData(off, conn);
+}
+
+// Hands a std::vector's buffer to a vtkFloatArray without copying: VTK's free callback gets only
+// the data pointer, so the vectors are parked here until VTK releases them.
+std::mutex AdoptedMutex;
+std::map<void*, std::vector<float>>& Adopted()
+{
+  static std::map<void*, std::vector<float>> adopted;
+  return adopted;
+}
+
+void ReleaseAdopted(void* p)
+{
+  std::lock_guard<std::mutex> lock(AdoptedMutex);
+  Adopted().erase(p);
+}
+
+vtkSmartPointer<vtkFloatArray> AdoptVector(std::vector<float>&& v, int components)
+{
+  auto arr = vtkSmartPointer<vtkFloatArray>::New();
+  arr->SetNumberOfComponents(components);
+  if (v.empty())
+  {
+    return arr;
+  }
+  float* data = v.data();
+  const vtkIdType n = static_cast<vtkIdType>(v.size());
+  {
+    std::lock_guard<std::mutex> lock(AdoptedMutex);
+    Adopted().emplace(data, std::move(v));
+  }
+  arr->SetArray(data, n, 0, vtkFloatArray::VTK_DATA_ARRAY_USER_DEFINED);
+  arr->SetArrayFreeFunction(&ReleaseAdopted);
+  return arr;
 }
 
 vtkSmartPointer<vtkFloatArray> Slice(const be::NamedArray& a, size_t first, size_t last)
@@ -78,10 +115,18 @@ void ToPolyData(be::Tractogram& t, size_t first, size_t last, vtkPolyData* pd)
   const size_t p0 = static_cast<size_t>(t.offsets[first]);
   const size_t p1 = static_cast<size_t>(t.offsets[last]);
 
-  vtkNew<vtkFloatArray> coords;
-  coords->SetNumberOfComponents(3);
-  coords->SetNumberOfTuples(static_cast<vtkIdType>(p1 - p0));
-  std::memcpy(coords->GetPointer(0), t.points.data() + 3 * p0, (p1 - p0) * 3 * sizeof(float));
+  vtkSmartPointer<vtkFloatArray> coords;
+  if (p0 == 0 && p1 == t.numPoints())
+  {
+    coords = AdoptVector(std::move(t.points), 3); // the whole file: no copy of the points
+  }
+  else
+  {
+    coords = vtkSmartPointer<vtkFloatArray>::New();
+    coords->SetNumberOfComponents(3);
+    coords->SetNumberOfTuples(static_cast<vtkIdType>(p1 - p0));
+    std::memcpy(coords->GetPointer(0), t.points.data() + 3 * p0, (p1 - p0) * 3 * sizeof(float));
+  }
   std::vector<float>().swap(t.points);
   vtkNew<vtkPoints> points;
   points->SetData(coords);
