@@ -109,10 +109,11 @@ def peak_mb(r):
     return r.get("hwm_mb", r["peak_rss_mb"])
 
 
-def median_of(fn, runs):
+def median_of(label, fn, runs):
     fn()  # warm-up: page cache, dynamic loading; not timed
     results = [fn() for _ in range(runs)]
     secs = statistics.median(r["seconds"] for r in results)
+    print(f"  {label}: " + ", ".join(f"{r['seconds']:.3f} s / {peak_mb(r):.0f} MB" for r in results), file=sys.stderr)
     return secs, max(peak_mb(r) for r in results), results[0]
 
 
@@ -150,8 +151,8 @@ def main():
                            check=True)
         print(f"ready: {path} ({os.path.getsize(path) / 2**20:.0f} MiB) in "
               f"{time.perf_counter() - t0:.1f} s", file=sys.stderr)
-        ours_s, ours_mb, ours = median_of(lambda: run_ours(args.bench_read, path), args.runs)
-        nib_s, nib_mb, nib = median_of(lambda: run_nibabel(path), args.runs)
+        ours_s, ours_mb, ours = median_of(f"ours {fmt}", lambda: run_ours(args.bench_read, path), args.runs)
+        nib_s, nib_mb, nib = median_of(f"nibabel {fmt}", lambda: run_nibabel(path), args.runs)
         for name, r in (("ours", ours), ("nibabel", nib)):
             if int(r["streamlines"]) != args.streamlines or int(r["points"]) != args.streamlines * args.points:
                 sys.exit(f"{name} read {r['streamlines']:.0f} streamlines / {r['points']:.0f} points from {path}")

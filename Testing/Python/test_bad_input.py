@@ -64,8 +64,6 @@ def polylines(pd):
 # Known plugin bugs: case tag -> description. Such a case prints XFAIL instead of failing the
 # test; once it passes it prints XPASS and fails, so that the entry gets removed.
 KNOWN_BUGS = {
-    "tck header cut inside a line": "TckFormat.cpp: a header cut short (no END line) is reported as "
-                                    "\"unsupported tck datatype 'F'\" instead of a truncated header",
 }
 xfails, xpasses = [], []
 

@@ -392,13 +392,13 @@ TEST(TckFormat, WriterRejectsNonFinite)
 
 TEST(TckFormat, LargeFileStreamsAcrossReadWindows)
 {
-  // ~2M points (24 MB of data) spans several 8 MiB read windows, with streamlines and
-  // triplets straddling window boundaries.
+  // ~3M points (36 MB of data) spans several 8 MiB read windows, with streamlines and
+  // triplets straddling window boundaries, and is large enough for the background prefault.
   be::Tractogram t;
   std::mt19937 rng(7);
   std::uniform_int_distribution<int> len(1, 400);
   std::uniform_real_distribution<float> coord(-100, 100);
-  while (t.numPoints() < 2000000) {
+  while (t.numPoints() < 3000000) {
     const int n = len(rng);
     for (int i = 0; i < 3 * n; ++i)
       t.points.push_back(coord(rng));

@@ -6,6 +6,8 @@
 #include "be/TractogramIO.h"
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -14,6 +16,7 @@
 #include <iterator>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <fcntl.h>
@@ -189,6 +192,73 @@ public:
 
 private:
   const uint8_t* p_;
+};
+
+/// Faults in the reserved storage of a large output buffer on a helper thread, a bounded
+/// distance ahead of the code filling it. In a VM, first-touching multi-GB of fresh memory
+/// costs more than parsing it; this moves that cost to another core. The helper never runs
+/// more than kAhead past the writer, so the resident set still tracks what is filled.
+/// Advisory: without MADV_POPULATE_WRITE (Linux < 5.14) or for small buffers it does nothing.
+class BackgroundPrefault {
+public:
+  BackgroundPrefault(const void* data, size_t bytes)
+  {
+#ifdef MADV_POPULATE_WRITE
+    if (bytes < kMinBytes)
+      return;
+    const uintptr_t page = 4096;
+    begin_ = (reinterpret_cast<uintptr_t>(data) + page - 1) & ~(page - 1);
+    end_ = (reinterpret_cast<uintptr_t>(data) + bytes) & ~(page - 1);
+    base_ = reinterpret_cast<uintptr_t>(data);
+    try {
+      thread_ = std::thread([this] { run(); });
+    } catch (...) {
+      // no thread: the writer takes the faults itself
+    }
+#else
+    (void)data;
+    (void)bytes;
+#endif
+  }
+  ~BackgroundPrefault()
+  {
+    stop_.store(true, std::memory_order_relaxed);
+    if (thread_.joinable())
+      thread_.join();
+  }
+  BackgroundPrefault(const BackgroundPrefault&) = delete;
+  BackgroundPrefault& operator=(const BackgroundPrefault&) = delete;
+
+  /// The writer has filled `bytes` from the start of the buffer.
+  void progress(size_t bytes) { written_.store(bytes, std::memory_order_relaxed); }
+
+private:
+  static constexpr size_t kMinBytes = size_t(32) << 20;
+  static constexpr size_t kStep = size_t(4) << 20;
+  static constexpr size_t kAhead = size_t(64) << 20;
+
+  void run()
+  {
+#ifdef MADV_POPULATE_WRITE
+    uintptr_t at = begin_;
+    while (at < end_ && !stop_.load(std::memory_order_relaxed)) {
+      const uintptr_t limit = base_ + written_.load(std::memory_order_relaxed) + kAhead;
+      if (at >= limit) {
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+        continue;
+      }
+      const uintptr_t to = std::min({ end_, limit, at + kStep });
+      if (::madvise(reinterpret_cast<void*>(at), to - at, MADV_POPULATE_WRITE) != 0)
+        return;
+      at = to;
+    }
+#endif
+  }
+
+  uintptr_t base_ = 0, begin_ = 0, end_ = 0;
+  std::atomic<size_t> written_{ 0 };
+  std::atomic<bool> stop_{ false };
+  std::thread thread_;
 };
 
 // ---- reports --------------------------------------------------------------------------

@@ -79,6 +79,10 @@ TckHeader parseHeader(ByteSource& src, const std::string& name, ReadReport& rep)
     if (!nl && !wholeInputVisible)
       break; // line continues beyond what we looked at
     const std::string line = trim(std::string(text + pos, lineEnd - pos));
+    // A last line without its newline means the file stops inside the header: report that
+    // rather than whatever the cut-off value looks like.
+    if (!nl && line != "END")
+      throw FormatError(name, "tck header is truncated: the file ends inside the header (no END line)");
     pos = nl ? lineEnd + 1 : avail;
     if (firstLine) {
       // "mrtrix tracks scalars" (.tsf) and similar share the prefix but are not tracks.
@@ -178,6 +182,7 @@ void readData(ByteSource& src, const TckHeader& h, const std::string& name, cons
   const uint64_t maxTriplets = dataBytes / PB;
   // Sized from the data, never from the header count (which may lie).
   t.points.reserve(static_cast<size_t>(maxTriplets) * 3);
+  BackgroundPrefault prefault(t.points.data(), t.points.capacity() * sizeof(float));
   if (h.hasCount)
     t.offsets.reserve(static_cast<size_t>(std::min<uint64_t>(h.count, maxTriplets / 2 + 1)) + 1);
 
@@ -222,6 +227,7 @@ void readData(ByteSource& src, const TckHeader& h, const std::string& name, cons
     }
     const size_t n = avail / PB;
     const uint8_t* p = src.ptr();
+    prefault.progress(t.points.size() * sizeof(float));
     size_t i = 0;
     if (native) {
       // Native layout: find each run of points by the exponent bits alone and append the run

@@ -368,6 +368,7 @@ Tractogram readTrkSource(ByteSource& src, const std::string& name, const Tractog
   const uint64_t maxKept = dataBytes / (4 + recBytes + propBytes);
   const size_t streamlineHint = static_cast<size_t>(h.nCount > 0 ? std::min<uint64_t>(h.nCount, maxKept) : 0);
   t.points.reserve(static_cast<size_t>(maxPoints) * 3);
+  BackgroundPrefault prefault(t.points.data(), t.points.capacity() * sizeof(float));
   t.offsets.reserve(streamlineHint + 1);
   for (const Slice& s : scalars) {
     NamedArray a;
@@ -412,6 +413,7 @@ Tractogram readTrkSource(ByteSource& src, const std::string& name, const Tractog
     src.consume(4);
 
     const size_t p0 = t.points.size();
+    prefault.progress(p0 * sizeof(float));
     t.points.resize(p0 + 3 * static_cast<size_t>(n));
     for (size_t k = 0; k < t.pointData.size(); ++k) {
       pdStart[k] = t.pointData[k].values.size();

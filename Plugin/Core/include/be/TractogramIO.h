@@ -37,8 +37,10 @@ void writeTck(const std::string& path, const Tractogram& t);
 Tractogram readTrk(const std::string& path, const TractogramReadOptions& opt = {}, ReadReport* report = nullptr);
 Tractogram readTrkBuffer(const uint8_t* data, size_t size, const std::string& name = "<memory>",
   const TractogramReadOptions& opt = {}, ReadReport* report = nullptr);
-/// Writes v2 with t.reference (identity 1 mm reference derived from the bounds if invalid);
-/// pointData/cellData with 1 component become scalars/properties (max 10 names each).
+/// Writes v2, little-endian, with t.reference; if it is invalid, a 1 mm identity grid whose dims
+/// cover the points (its origin moves to floor(min) on axes with negative coordinates).
+/// pointData/cellData become scalars/properties (max 10 names each; more than one component
+/// is stored with nibabel's "name\0N" encoding). Throws FormatError when they do not fit.
 void writeTrk(const std::string& path, const Tractogram& t);
 
 // --- TRX (.trx zip, or an unzipped .trx directory) ---
