@@ -35,6 +35,13 @@ endif()
 
 add_subdirectory(Plugin/Core)
 
+# beGeometry (hull, distance, intersection) needs OpenVDB 10; the fuzz build does not build it.
+if(NOT BE_FUZZ)
+  list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
+  find_package(OpenVDB REQUIRED)
+  add_subdirectory(Plugin/Geometry)
+endif()
+
 if(NOT BE_CORE_ONLY)
   # Only the server-side components: pvserver/pvbatch builds must not need Qt.
   find_package(ParaView REQUIRED COMPONENTS RemotingCore RemotingServerManager RemotingViews)

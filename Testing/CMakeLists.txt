@@ -29,8 +29,15 @@ add_executable(beUnitTests
   Unit/TestGradientTable.cpp
   Unit/TestPhantom.cpp
   Unit/TestSphericalHarmonics.cpp
+  Unit/TestHARDIModel.cpp
+  Unit/TestTracking.cpp
 )
 target_link_libraries(beUnitTests PRIVATE beCore GTest::gtest_main)
+# Geometry (OpenVDB, not in the fuzz build): fiber hull, distance, bundle intersection.
+if(TARGET beGeometry)
+  target_sources(beUnitTests PRIVATE Unit/TestFiberHull.cpp Unit/TestSurfaceDistance.cpp Unit/TestBundleIntersection.cpp)
+  target_link_libraries(beUnitTests PRIVATE beGeometry)
+endif()
 target_compile_definitions(beUnitTests PRIVATE
   BE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/Data"
   BE_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
@@ -40,6 +47,10 @@ gtest_discover_tests(beUnitTests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 # --- benchmark: reader speed/memory CLI driven by Benchmarks/bench_tractogram_read.py ------
 add_executable(bench_read Benchmarks/bench_read.cpp)
 target_link_libraries(bench_read PRIVATE beCore)
+# --- benchmark: HARDI model (2 threads) against DIPY, driven by Benchmarks/bench_hardi.py ---
+find_package(Threads REQUIRED)
+add_executable(bench_hardi Benchmarks/bench_hardi.cpp)
+target_link_libraries(bench_hardi PRIVATE beCore Threads::Threads)
 
 # Independent references for the gradient convention (MRtrix) and the signal model (DIPY).
 set(be_tmp "${CMAKE_CURRENT_BINARY_DIR}/tmp")
@@ -55,6 +66,18 @@ set_tests_properties(phantom_export PROPERTIES FIXTURES_SETUP phantom_export LAB
 add_test(NAME phantom_matches_dipy
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/Python/check_phantom_dipy.py ${be_tmp}/phantom_export)
 set_tests_properties(phantom_matches_dipy PROPERTIES FIXTURES_REQUIRED phantom_export LABELS unit)
+# HARDI model (CSA ODF, GFA, peaks, ISMI) against DIPY CsaOdfModel + peaks_from_model.
+add_executable(export_hardi Unit/export_hardi.cpp)
+target_link_libraries(export_hardi PRIVATE beCore)
+add_test(NAME hardi_export COMMAND export_hardi ${be_tmp}/hardi_export)
+set_tests_properties(hardi_export PROPERTIES FIXTURES_SETUP hardi_export LABELS unit)
+add_test(NAME hardi_matches_dipy
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/Python/check_hardi_dipy.py ${be_tmp}/hardi_export)
+set_tests_properties(hardi_matches_dipy PROPERTIES FIXTURES_REQUIRED hardi_export LABELS unit)
+add_executable(hardi_no_alloc Unit/hardi_no_alloc.cpp) # replaces operator new: own executable
+target_link_libraries(hardi_no_alloc PRIVATE beCore)
+add_test(NAME hardi_no_alloc COMMAND hardi_no_alloc)
+set_tests_properties(hardi_no_alloc PROPERTIES LABELS unit)
 
 if(BE_CORE_ONLY)
   return()

@@ -42,7 +42,7 @@ function(be_add_pvpython name label timeout script)
 endfunction()
 
 # --- pvpython: the public API ---------------------------------------------------------------
-foreach(t plugin_proxies io_nibabel writers bad_input sh_dipy)
+foreach(t plugin_proxies io_nibabel writers bad_input sh_dipy tracking)
   if(EXISTS ${be_py}/test_${t}.py)
     be_add_pvpython(pvpython_${t} pvpython 300 test_${t}.py)
   endif()
@@ -58,6 +58,11 @@ be_add_test(clientserver_render clientserver 300 ${be_harness}/clientserver.sh 1
 # --- mpi: 2 ranks, distributed data and IceT compositing, equal to 1 rank ----------------------
 if(BE_MPIEXEC)
   be_add_test(mpi_pvserver_render mpi 400 ${be_harness}/clientserver.sh 2 ${be_py}/test_render.py mpi)
+  be_add_pvpython(tracking_reference mpi 300 test_tracking_reference.py)
+  set_tests_properties(tracking_reference PROPERTIES FIXTURES_SETUP tracking_reference)
+  be_add_test(mpi_pvbatch_tracking mpi 400 ${BE_MPIEXEC} --allow-run-as-root --oversubscribe -np 2
+    ${BE_PVBATCH} --force-offscreen-rendering --symmetric ${be_py}/test_mpi_tracking.py)
+  set_tests_properties(mpi_pvbatch_tracking PROPERTIES FIXTURES_REQUIRED "xvfb;tracking_reference")
   be_add_test(mpi_pvbatch_data mpi 400 ${BE_MPIEXEC} --allow-run-as-root --oversubscribe -np 2
     ${BE_PVBATCH} --force-offscreen-rendering --symmetric ${be_py}/test_mpi_data.py)
 endif()

@@ -8,6 +8,10 @@ add_library(beCore STATIC
   src/GradientTable.cpp
   src/Phantom.cpp
   src/SphericalHarmonics.cpp
+  src/SphereMesh.cpp
+  src/HARDIModel.cpp
+  src/Tracking.cpp
+  src/DistanceTransform.cpp
 )
 target_include_directories(beCore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(beCore PUBLIC Eigen3::Eigen PRIVATE PkgConfig::LIBZIP)

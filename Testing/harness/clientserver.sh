@@ -16,7 +16,7 @@ fi
 spid=$!
 cleanup() { kill "$spid" 2>/dev/null || true; sleep 0.5; kill -9 "$spid" 2>/dev/null || true; }
 trap cleanup EXIT
-for _ in $(seq 100); do
+for _ in $(seq 300); do # up to a minute: pvserver starts slowly on a loaded machine
   grep -q "Accepting connection" "$log" 2>/dev/null && break
   kill -0 "$spid" 2>/dev/null || { cat "$log"; echo "pvserver died" >&2; exit 1; }
   sleep 0.2

@@ -1,0 +1,181 @@
+// Q-ball HARDI model: constant-solid-angle ODF (Aganj et al. 2010) in real symmetric spherical
+// harmonics, GFA, ODF peaks and an isotropic / single / multiple fibre classification (ISMI).
+//
+// Per voxel (fitVoxel):
+//   0. Masked (valid = false, every output 0, status says why): a NaN/Inf among the volumes
+//      used (b0s and the fitted shell), a negative value (unless maskNegativeSignal is false:
+//      then clipped like DIPY), or a mean b0 <= 0.
+//   1. Signal clipped below at minSignal, normalised by the mean of the b0 volumes:
+//      E_i = S_i / mean(S_b0)  (DIPY normalize_data; E and ln(-ln E) in float32 as there).
+//   2. CSA: E clipped to [csaClipMin, csaClipMax] = [0.001, 0.999], y_i = ln(-ln E_i), over the
+//      volumes of one shell. Coefficients of the ODF
+//        c_00 = 1 / (2 sqrt(pi))                     (the ODF integrates to 1),
+//        c_lm = P_l(0) (-l (l+1)) / (8 pi) * a_lm,   l >= 2,
+//      with a = (B^T B + lambda L^2)^-1 B^T y, L = diag(-l(l+1)) (Laplace-Beltrami
+//      regularisation, Descoteaux et al. 2007), B the SH basis at the shell's directions.
+//      This is DIPY 1.6 CsaOdfModel(gtab, sh_order, smooth=lambda) term for term; with csa =
+//      false it is DIPY QballModel (c_lm = P_l(0) a_lm, a fitted to E, no [0.001, 0.999] clip).
+//      Coefficients are in the MRtrix3 basis (be::SHBasis::MRtrix) in the frame of the given
+//      directions (world); the ODF is the same function DIPY's descoteaux07 coefficients give.
+//      Everything below works from the coefficients rounded to float (VoxelResult::sh), so
+//      fromSH(sh) reproduces fitVoxel bit for bit.
+//   3. GFA = sqrt(1 - c_00^2 / sum c_lm^2) = std / rms of the ODF over the sphere (DIPY
+//      CsaOdfFit.gfa).
+//   4. Peaks: the ODF sampled (float) on the sphere mesh's vertices (default: icosphere level 4,
+//      1281 vertices 4.3 degrees apart); local maxima = vertices greater than at least one
+//      neighbour and >= all (DIPY local_maxima); each is refined on the continuous SH function
+//      (Newton iterations in the tangent plane, in double; unless refinePeaks is false, then the
+//      vertex itself); kept when (value - m) >= relativePeakThreshold * (largest - m), m =
+//      max(0, min over the vertices), then in decreasing order unless within
+//      minSeparationAngle of a kept peak (axes: |cos| is compared), at most maxPeaks (DIPY
+//      peak_directions). Directions are unit axes with z > 0 (or z == 0 and y > 0, ...), in the
+//      frame of the gradient directions; values are the ODF there. An ODF whose range over the
+//      vertices is below 1e-6 of its magnitude (an isotropic voxel without noise) has no peaks.
+//   5. ISMI, defined below: 0 isotropic, 1 single, 2 multiple fibre population.
+//
+// ISMI definition. With ratio r = (v2 - m) / (v1 - m) of the second to the first kept peak
+// (0 with fewer than 2 peaks; v, m as in step 4):
+//   class 0 (isotropic) when GFA <  ismiGFAThreshold (or there is no peak),
+//   class 2 (multiple)  when GFA >= ismiGFAThreshold and r >= ismiMultipleRatio,
+//   class 1 (single)    otherwise.
+//   ISMIIndex = GFA / ismiGFAThreshold in [0, 1) for class 0, 1 + r in [1, 2] otherwise, so
+//   class = ISMIIndex < 1 ? 0 : ISMIIndex >= 1 + ismiMultipleRatio ? 2 : 1.
+//
+// Thread safety: the model is immutable after construction; fitVoxel and fromSH are const and
+// may run concurrently, each thread with its own Workspace. They do not allocate or throw for any
+// voxel data (bad voxels come back with valid = false); only a Workspace made for another model
+// object (copies included) is refused (std::invalid_argument). Results are deterministic: the
+// same on every run and thread count.
+#pragma once
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "be/SphereMesh.h"
+
+namespace be {
+
+struct HARDIModelParams {
+  int shOrder = 6;                     ///< even, 2..8
+  double lambda = 0.006;               ///< Laplace-Beltrami regularisation (DIPY `smooth`), >= 0
+  bool csa = true;                     ///< false: plain Q-ball (Descoteaux 2007, DIPY QballModel)
+  double b0Threshold = 50.0;           ///< volumes with b <= this are b0 (DIPY's default)
+  /// b-value of the shell to fit (within shellTolerance); 0: the shell with the most volumes
+  /// (ties: the larger b). Volumes that are neither b0 nor in the shell are ignored.
+  double shellBValue = 0.0;
+  double shellTolerance = 100.0;       ///< s/mm^2; b-values this close are one shell
+  double minSignal = 1e-5;             ///< signal clipped below to this before normalisation
+  double csaClipMin = 0.001;           ///< E clipped to [csaClipMin, csaClipMax] before ln(-ln E)
+  double csaClipMax = 0.999;
+  /// Voxels with a negative value are masked (status NegativeSignal); false: clipped to
+  /// minSignal like DIPY does.
+  bool maskNegativeSignal = true;
+
+  int sphereSubdivisions = 4;          ///< icosphere level used when no SphereMesh is given
+  double minSeparationAngle = 25.0;    ///< degrees, in [0, 90]
+  double relativePeakThreshold = 0.5;  ///< in [0, 1]
+  int maxPeaks = 3;                    ///< 1..3
+  bool refinePeaks = true;             ///< false: peaks are sphere vertices, as DIPY (up to float rounding)
+
+  /// GFA below this: isotropic (class 0); in (0, 1]. Depends on b-value and SNR (noise alone
+  /// gives a CSA GFA of ~0.2 at b = 3000, SNR 30, ~0.37 at SNR 10): 0.35 lies between the
+  /// isotropic background (99th percentile 0.29) and the crossings (1st percentile 0.40) of the
+  /// default phantom (b = 3000, 60 directions) at SNR 30.
+  double ismiGFAThreshold = 0.35;
+  /// Second/first peak ratio from which a voxel is multiple; in (0, 1]. Above
+  /// relativePeakThreshold it keeps noise-level second peaks of single fibres out (SNR 10).
+  double ismiMultipleRatio = 0.6;
+};
+
+enum class VoxelStatus : uint8_t {
+  Ok = 0,
+  NonFinite = 1,       ///< NaN or Inf in the signal, or coefficients NaN, Inf or of norm > 1e30
+  NoB0Signal = 2,      ///< mean b0 <= 0 (all-zero voxel, background)
+  NegativeSignal = 3,  ///< a negative value and maskNegativeSignal
+  ZeroODF = 4,         ///< fromSH: all coefficients zero
+};
+
+struct VoxelResult {
+  static constexpr int kMaxCoefficients = 45; ///< order 8
+  static constexpr int kMaxPeaks = 3;
+  std::array<float, kMaxCoefficients> sh{};  ///< ODF coefficients, MRtrix basis; numCoefficients() used
+  float gfa = 0;
+  std::array<float, 3 * kMaxPeaks> peaks{};  ///< unit axes, zero beyond peakCount
+  std::array<float, kMaxPeaks> peakValues{}; ///< ODF value at each peak, decreasing
+  uint8_t peakCount = 0;
+  uint8_t ismi = 0;                          ///< 0 isotropic, 1 single, 2 multiple
+  float ismiIndex = 0;                       ///< in [0, 2], see the header comment
+  bool valid = false;                        ///< false: masked, every output zero
+  VoxelStatus status = VoxelStatus::Ok;
+};
+
+class HARDIModel {
+public:
+  /// Per-thread scratch memory: create one per thread (allocates), then reuse for every voxel.
+  class Workspace {
+  public:
+    explicit Workspace(const HARDIModel& model);
+
+  private:
+    friend class HARDIModel;
+    const HARDIModel* owner_;
+    std::vector<double> y_, coeff_;
+    std::vector<float> odf_;
+    std::vector<uint32_t> candidates_;
+  };
+
+  /// Model for DWI data: bvalues/directions per volume (world unit vectors; b0 rows may be
+  /// zero). The sphere defaults to SphereMesh::icosphere(params.sphereSubdivisions). Throws
+  /// std::invalid_argument with a message for: bad parameters, no gradient table, bvalues and
+  /// directions of different length, non-finite or negative b-values, non-unit (|1-|g|| > 1e-2)
+  /// or non-finite directions of diffusion-weighted volumes, no b0 volume, no shell (or none at
+  /// shellBValue), fewer shell directions than SH coefficients or directions that do not
+  /// determine them (e.g. repeated), a sphere with fewer than 2 vertices or no edges.
+  HARDIModel(const HARDIModelParams& params, const std::vector<double>& bvalues,
+    const std::vector<std::array<double, 3>>& directions, SphereMesh sphere = {});
+  /// Model for SH input only (fromSH); fitVoxel then throws std::logic_error.
+  explicit HARDIModel(const HARDIModelParams& params, SphereMesh sphere = {});
+
+  /// signal: numVolumes() values of one voxel, in the order of the gradient table.
+  void fitVoxel(const float* signal, Workspace& ws, VoxelResult& out) const;
+  void fitVoxel(const double* signal, Workspace& ws, VoxelResult& out) const;
+  /// coeffs: numCoefficients() ODF coefficients (MRtrix basis, order params().shOrder).
+  /// Everything but the fit, as fitVoxel does it: fitVoxel(s) == fromSH(fitVoxel(s).sh).
+  void fromSH(const float* coeffs, Workspace& ws, VoxelResult& out) const;
+
+  /// ODF value at a direction (need not be unit) for coefficients as fromSH takes them.
+  double odfValue(const float* coeffs, const std::array<double, 3>& direction) const;
+
+  int numCoefficients() const { return numCoeff_; }
+  int numVolumes() const { return numVolumes_; }                 ///< 0 for an SH-only model
+  const HARDIModelParams& params() const { return params_; }
+  const SphereMesh& sphere() const { return sphere_; }
+  double shellBValue() const { return shellB_; }                 ///< b of the fitted shell
+  const std::vector<int>& shellVolumes() const { return dwi_; }  ///< volumes fitted
+  const std::vector<int>& b0Volumes() const { return b0_; }
+
+private:
+  template <typename T> void fitImpl(const T* signal, Workspace& ws, VoxelResult& out) const;
+  void analyse(Workspace& ws, VoxelResult& out) const;
+  double evaluate(const double* c, const double* u) const;
+  void refine(const double* c, double* u, double& value) const;
+  void checkWorkspace(const Workspace& ws) const;
+  void setUpSphere(SphereMesh sphere);
+
+  HARDIModelParams params_;
+  int numCoeff_ = 0;
+  int numVolumes_ = 0;
+  double shellB_ = 0;
+  std::vector<int> b0_, dwi_;
+  std::vector<double> fit_;      ///< dwi_.size() x numCoeff_, row-major, CSA/Q-ball factors folded in
+  SphereMesh sphere_;
+  std::vector<float> sampling_;  ///< sphere vertices x numCoeff_, column-major (one column per coefficient)
+  std::vector<uint32_t> nbr_;    ///< vertex neighbours, nbrWidth_ per vertex (padded)
+  size_t nbrWidth_ = 0;
+  std::vector<double> legA_, legB_, legMM_, legM1_; ///< Legendre recurrence coefficients
+  double cosSeparation_ = 0;
+  double refineStep_ = 0;        ///< largest Newton step, radians
+};
+
+} // namespace be

@@ -1,0 +1,274 @@
+#include "vtkBEHARDIModel.h"
+
+#include "vtkBEImageArrays.h"
+
+#include "be/HARDIModel.h"
+#include "be/SphericalHarmonics.h"
+
+#include "vtkDataArray.h"
+#include "vtkFieldData.h"
+#include "vtkFloatArray.h"
+#include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkNew.h"
+#include "vtkObjectFactory.h"
+#include "vtkPointData.h"
+#include "vtkSMPThreadLocal.h"
+#include "vtkSMPTools.h"
+#include "vtkUnsignedCharArray.h"
+
+#include <algorithm>
+#include <array>
+#include <memory>
+#include <vector>
+
+vtkStandardNewMacro(vtkBEHARDIModel);
+
+namespace
+{
+template <typename ArrayT>
+vtkSmartPointer<ArrayT> NewArray(const char* name, int nc, vtkIdType n)
+{
+  auto a = vtkSmartPointer<ArrayT>::New();
+  a->SetName(name);
+  a->SetNumberOfComponents(nc);
+  a->SetNumberOfTuples(n);
+  return a;
+}
+}
+
+//------------------------------------------------------------------------------
+vtkBEHARDIModel::vtkBEHARDIModel()
+{
+  this->SetNumberOfInputPorts(2);
+}
+
+//------------------------------------------------------------------------------
+int vtkBEHARDIModel::FillInputPortInformation(int port, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkImageData");
+  if (port == 1)
+  {
+    info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
+  }
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+int vtkBEHARDIModel::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkImageData* input = vtkImageData::GetData(inputVector[0], 0);
+  vtkImageData* maskImage = vtkImageData::GetData(inputVector[1], 0);
+  vtkImageData* output = vtkImageData::GetData(outputVector, 0);
+  output->Initialize();
+  if (!input)
+  {
+    vtkErrorMacro(<< "HARDI Model needs an image input");
+    return 0;
+  }
+  const vtkIdType n = input->GetNumberOfPoints();
+  vtkDataArray* dwi = input->GetPointData()->GetArray("DWI");
+  vtkDataArray* shIn = dwi ? nullptr : input->GetPointData()->GetArray("SH");
+  if (!dwi && !shIn)
+  {
+    vtkErrorMacro(<< "HARDI Model: the input has neither a 'DWI' array (DWI Reader, HARDI Phantom) "
+                     "nor an 'SH' array (SH Image Reader)");
+    return 0;
+  }
+
+  be::HARDIModelParams params;
+  params.csa = this->Model == CSA;
+  params.shOrder = this->SHOrder;
+  params.lambda = this->Lambda;
+  params.b0Threshold = this->B0Threshold;
+  params.minSeparationAngle = this->MinSeparationAngle;
+  params.relativePeakThreshold = this->RelativePeakThreshold;
+  params.maxPeaks = this->MaxPeaks;
+  params.ismiGFAThreshold = this->ISMIGFAThreshold;
+  params.ismiMultipleRatio = this->ISMIMultipleRatio;
+  params.sphereSubdivisions = this->SphereSubdivisions;
+
+  int shInComponents = 0;
+  std::unique_ptr<be::HARDIModel> model;
+  try
+  {
+    if (dwi)
+    {
+      vtkDataArray* bv = input->GetFieldData()->GetArray("BValues");
+      vtkDataArray* gd = input->GetFieldData()->GetArray("GradientDirections");
+      if (!bv || !gd || gd->GetNumberOfComponents() != 3)
+      {
+        vtkErrorMacro(<< "HARDI Model: no gradient table (field data 'BValues' and 3-component "
+                         "'GradientDirections'); read the DWI with the DWI Reader");
+        return 0;
+      }
+      if (bv->GetNumberOfTuples() != dwi->GetNumberOfComponents() ||
+        gd->GetNumberOfTuples() != dwi->GetNumberOfComponents())
+      {
+        vtkErrorMacro(<< "HARDI Model: the gradient table has " << bv->GetNumberOfTuples()
+                      << " entries but the DWI array has " << dwi->GetNumberOfComponents()
+                      << " volumes");
+        return 0;
+      }
+      std::vector<double> bvals(static_cast<size_t>(bv->GetNumberOfTuples()));
+      std::vector<std::array<double, 3>> dirs(bvals.size());
+      for (size_t i = 0; i < bvals.size(); ++i)
+      {
+        bvals[i] = bv->GetComponent(static_cast<vtkIdType>(i), 0);
+        gd->GetTuple(static_cast<vtkIdType>(i), dirs[i].data());
+      }
+      model.reset(new be::HARDIModel(params, bvals, dirs));
+    }
+    else
+    {
+      const int lmax = be::shLmaxFromCount(shIn->GetNumberOfComponents());
+      if (lmax < 0)
+      {
+        vtkErrorMacro(<< "HARDI Model: the SH array has " << shIn->GetNumberOfComponents()
+                      << " components, not an even-order coefficient count");
+        return 0;
+      }
+      if (lmax < 2)
+      {
+        vtkErrorMacro(<< "HARDI Model: SH of order 0 carry no direction");
+        return 0;
+      }
+      params.shOrder = std::min(lmax, 8);
+      if (lmax > 8)
+      {
+        vtkWarningMacro(<< "HARDI Model: SH of order " << lmax << " truncated to order 8");
+      }
+      shInComponents = shIn->GetNumberOfComponents();
+      model.reset(new be::HARDIModel(params));
+    }
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro(<< "HARDI Model: " << e.what());
+    return 0;
+  }
+
+  std::vector<uint8_t> mask;
+  if (maskImage)
+  {
+    std::string why;
+    if (maskImage->GetNumberOfPoints() != n || !vtkBEImageArrays::NonzeroMask(maskImage, mask, why))
+    {
+      vtkErrorMacro(<< "HARDI Model: the mask must be an image on the input's grid ("
+                    << maskImage->GetNumberOfPoints() << " points vs " << n << ")");
+      return 0;
+    }
+  }
+
+  const int nc = model->numCoefficients();
+  auto sh = NewArray<vtkFloatArray>("SH", nc, n);
+  auto gfa = NewArray<vtkFloatArray>("GFA", 1, n);
+  auto peaks = NewArray<vtkFloatArray>("Peaks", 9, n);
+  auto peakValues = NewArray<vtkFloatArray>("PeakValues", 3, n);
+  auto peakCount = NewArray<vtkUnsignedCharArray>("PeakCount", 1, n);
+  auto ismi = NewArray<vtkUnsignedCharArray>("ISMI", 1, n);
+  auto ismiIndex = NewArray<vtkFloatArray>("ISMIIndex", 1, n);
+
+  const int nvol = dwi ? dwi->GetNumberOfComponents() : 0;
+  vtkFloatArray* dwiFloat = vtkFloatArray::SafeDownCast(dwi);
+  vtkFloatArray* shFloat = vtkFloatArray::SafeDownCast(shIn);
+  struct ThreadState
+  {
+    std::shared_ptr<be::HARDIModel::Workspace> ws; // vtkSMPThreadLocal needs copyable state
+    std::vector<float> buffer;
+  };
+  vtkSMPThreadLocal<ThreadState> local;
+  const be::HARDIModel& m = *model;
+  auto work = [&](vtkIdType begin, vtkIdType end) {
+    ThreadState& ts = local.Local();
+    if (!ts.ws)
+    {
+      ts.ws = std::make_shared<be::HARDIModel::Workspace>(m);
+      ts.buffer.resize(static_cast<size_t>(std::max(nvol, shInComponents)));
+    }
+    be::VoxelResult r;
+    for (vtkIdType v = begin; v < end; ++v)
+    {
+      if (!mask.empty() && !mask[static_cast<size_t>(v)])
+      {
+        r = be::VoxelResult();
+      }
+      else if (dwi)
+      {
+        const float* s = dwiFloat ? dwiFloat->GetPointer(v * nvol) : nullptr;
+        if (!s)
+        {
+          for (int c = 0; c < nvol; ++c)
+          {
+            ts.buffer[c] = static_cast<float>(dwi->GetComponent(v, c));
+          }
+          s = ts.buffer.data();
+        }
+        m.fitVoxel(s, *ts.ws, r);
+      }
+      else
+      {
+        const float* c = shFloat ? shFloat->GetPointer(v * shInComponents) : nullptr;
+        if (!c)
+        {
+          for (int k = 0; k < shInComponents; ++k)
+          {
+            ts.buffer[k] = static_cast<float>(shIn->GetComponent(v, k));
+          }
+          c = ts.buffer.data();
+        }
+        m.fromSH(c, *ts.ws, r);
+      }
+      std::copy_n(r.sh.data(), nc, sh->GetPointer(v * nc));
+      gfa->SetValue(v, r.gfa);
+      std::copy_n(r.peaks.data(), 9, peaks->GetPointer(v * 9));
+      std::copy_n(r.peakValues.data(), 3, peakValues->GetPointer(v * 3));
+      peakCount->SetValue(v, r.peakCount);
+      ismi->SetValue(v, r.ismi);
+      ismiIndex->SetValue(v, r.ismiIndex);
+    }
+  };
+  // Batches between which progress is reported and abort checked.
+  const vtkIdType batch = std::max<vtkIdType>(4096, n / 50);
+  for (vtkIdType b0 = 0; b0 < n; b0 += batch)
+  {
+    if (this->CheckAbort())
+    {
+      return 1;
+    }
+    vtkSMPTools::For(b0, std::min(n, b0 + batch), work);
+    this->UpdateProgress(double(std::min(n, b0 + batch)) / double(n));
+  }
+
+  output->CopyStructure(input);
+  output->GetPointData()->PassData(input->GetPointData());
+  output->GetPointData()->RemoveArray("DWI");
+  output->GetPointData()->RemoveArray("SH");
+  output->GetFieldData()->PassData(input->GetFieldData());
+  for (vtkDataArray* a : { static_cast<vtkDataArray*>(sh), static_cast<vtkDataArray*>(gfa),
+         static_cast<vtkDataArray*>(peaks), static_cast<vtkDataArray*>(peakValues),
+         static_cast<vtkDataArray*>(peakCount), static_cast<vtkDataArray*>(ismi),
+         static_cast<vtkDataArray*>(ismiIndex) })
+  {
+    output->GetPointData()->AddArray(a);
+  }
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+void vtkBEHARDIModel::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Model: " << (this->Model == CSA ? "CSA" : "QBall") << "\n";
+  os << indent << "SHOrder: " << this->SHOrder << "\n";
+  os << indent << "Lambda: " << this->Lambda << "\n";
+  os << indent << "B0Threshold: " << this->B0Threshold << "\n";
+  os << indent << "MinSeparationAngle: " << this->MinSeparationAngle << "\n";
+  os << indent << "RelativePeakThreshold: " << this->RelativePeakThreshold << "\n";
+  os << indent << "MaxPeaks: " << this->MaxPeaks << "\n";
+  os << indent << "ISMIGFAThreshold: " << this->ISMIGFAThreshold << "\n";
+  os << indent << "ISMIMultipleRatio: " << this->ISMIMultipleRatio << "\n";
+  os << indent << "SphereSubdivisions: " << this->SphereSubdivisions << "\n";
+}

@@ -1,0 +1,463 @@
+// Fiber rasterization and volume filtering on sparse OpenVDB grids.
+//
+// Rasterization computes the exact distance from voxel centres to the fiber polylines in a
+// band around them: every segment first stamps the voxels it passes through with its own
+// (distance^2, segment id), packed in one int64 so that "closer" is integer "smaller"; the
+// band is then grown and each voxel repeatedly takes the closest of the segments its 26
+// neighbours know (a closest-feature propagation, exact distances to real segments, no
+// eikonal approximation). Memory is the band around the fibers, never the bounding box.
+//
+// Volume filtering works on signed distances: dilating the tubes by c+d voxels is an offset of
+// that exact field; eroding by c needs the distance inside the dilated set, which OpenVDB's
+// fast sweeping (sdfToSdf) recomputes. The result is a morphological closing by a ball (not
+// the diamond that voxel-neighbour erosion gives), united with the tubes themselves.
+#include "VdbHull.h"
+
+#include <openvdb/tools/FastSweeping.h>
+#include <openvdb/tools/LevelSetUtil.h>
+#include <openvdb/tools/Morphology.h>
+#include <openvdb/tree/LeafManager.h>
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <sstream>
+
+namespace be {
+namespace detail {
+
+namespace {
+
+using PackedTree = openvdb::Int64Tree;
+constexpr int64_t kNone = std::numeric_limits<int64_t>::max();
+
+inline int64_t pack(double d2, uint32_t id)
+{
+  const float f = float(d2);
+  uint32_t bits;
+  std::memcpy(&bits, &f, 4);
+  return int64_t((uint64_t(bits) << 32) | id);
+}
+inline uint32_t idOf(int64_t v) { return uint32_t(uint64_t(v) & 0xffffffffu); }
+inline float d2Of(int64_t v)
+{
+  const uint32_t b = uint32_t(uint64_t(v) >> 32);
+  float f;
+  std::memcpy(&f, &b, 4);
+  return f;
+}
+
+inline bool finite3(const float* p) { return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]); }
+
+inline double segDist2(double x, double y, double z, const double* a, const double* b)
+{
+  const double d0 = b[0] - a[0], d1 = b[1] - a[1], d2 = b[2] - a[2];
+  const double w0 = x - a[0], w1 = y - a[1], w2 = z - a[2];
+  const double dd = d0 * d0 + d1 * d1 + d2 * d2;
+  double t = dd > 0 ? (w0 * d0 + w1 * d1 + w2 * d2) / dd : 0.0;
+  t = t < 0 ? 0 : (t > 1 ? 1 : t);
+  const double e0 = w0 - t * d0, e1 = w1 - t * d1, e2 = w2 - t * d2;
+  return e0 * e0 + e1 * e1 + e2 * e2;
+}
+
+/// Segment s runs from fiber vertex s to s+1, or is the single point s of a one-point fiber.
+struct Segments {
+  const FiberView& f;
+  double invH;
+  std::vector<uint64_t> pointBits;
+
+  bool isPoint(uint32_t s) const { return (pointBits[s >> 6] >> (s & 63)) & 1u; }
+  void get(uint32_t s, double* a, double* b) const
+  {
+    const float* pa = f.vertex(s);
+    const float* pb = isPoint(s) ? pa : f.vertex(size_t(s) + 1);
+    for (int k = 0; k < 3; ++k) {
+      a[k] = pa[k] * invH;
+      b[k] = pb[k] * invH;
+    }
+  }
+  double dist2(const openvdb::Coord& c, uint32_t s) const
+  {
+    double a[3], b[3];
+    get(s, a, b);
+    return segDist2(c[0], c[1], c[2], a, b);
+  }
+};
+
+template <typename Acc>
+void stampSegment(Acc& acc, uint32_t s, const double* a, const double* b)
+{
+  const double d[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
+  const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  const int n = std::max(1, int(std::ceil(len * 2.0))); // samples at most half a voxel apart
+  openvdb::Coord prev(std::numeric_limits<int>::max());
+  for (int k = 0; k <= n; ++k) {
+    const double t = double(k) / n;
+    const openvdb::Coord c(int(std::floor(a[0] + t * d[0] + 0.5)), int(std::floor(a[1] + t * d[1] + 0.5)),
+      int(std::floor(a[2] + t * d[2] + 0.5)));
+    if (c == prev) {
+      continue;
+    }
+    prev = c;
+    const int64_t v = pack(segDist2(c[0], c[1], c[2], a, b), s);
+    if (v < acc.getValue(c)) {
+      acc.setValue(c, v);
+    }
+  }
+}
+
+openvdb::math::Transform::Ptr gridTransform(double h)
+{
+  return openvdb::math::Transform::createLinearTransform(h);
+}
+
+} // namespace
+
+void clampLevelSet(openvdb::FloatGrid& grid, float bg)
+{
+  openvdb::tree::LeafManager<openvdb::FloatTree> mgr(grid.tree());
+  mgr.foreach([bg](openvdb::FloatTree::LeafNodeType& leaf, size_t) {
+    float* v = leaf.buffer().data();
+    for (openvdb::Index i = 0; i < openvdb::FloatTree::LeafNodeType::SIZE; ++i) {
+      v[i] = std::max(-bg, std::min(bg, v[i]));
+    }
+  });
+  openvdb::tools::changeLevelSetBackground(grid.tree(), bg);
+}
+
+FiberHullParams resolveHullParams(const FiberView& fibers, const FiberHullParams& in, std::vector<std::string>& warnings)
+{
+  FiberHullParams p = in;
+  auto bad = [](const std::string& s) { throw GeometryError(s); };
+  if (std::isnan(p.voxelSize) || std::isinf(p.voxelSize)) {
+    bad("VoxelSize is not a finite number");
+  }
+  if (std::isnan(p.fiberRadius) || std::isinf(p.fiberRadius)) {
+    bad("the fiber rasterization radius is not a finite number");
+  }
+  if (p.closingSteps < 0 || p.closingSteps > 64) {
+    bad("ClosingSteps must lie in 0..64 voxels (got " + std::to_string(p.closingSteps) + ")");
+  }
+  if (p.dilationSteps < 0 || p.dilationSteps > 64) {
+    bad("DilationSteps must lie in 0..64 voxels (got " + std::to_string(p.dilationSteps) + ")");
+  }
+  if (p.smoothingIterations < 0 || p.smoothingIterations > 100000) {
+    bad("SmoothingIterations must lie in 0..100000 (got " + std::to_string(p.smoothingIterations) + ")");
+  }
+  if (p.smoothingIterations > 0 && !(p.smoothingStrength > 0 && p.smoothingStrength <= 1)) {
+    std::ostringstream s;
+    s << "SmoothingStrength must lie in (0, 1] (got " << p.smoothingStrength << ")";
+    bad(s.str());
+  }
+  if (!(p.voxelSize > 0)) {
+    p.voxelSize = automaticVoxelSize(fibers);
+  }
+  if (!(p.fiberRadius > 0)) {
+    p.fiberRadius = p.voxelSize;
+  } else if (p.fiberRadius < 0.5 * p.voxelSize) {
+    warnings.push_back("the rasterization radius is below half a voxel: thin fibers may fall between voxel centres");
+  }
+  // Grid coordinates must stay inside the marching-tetrahedra key range (2^19 per axis).
+  double lo = 0, hi = 0;
+  bool any = false;
+  for (size_t v = 0; v < fibers.numVertices(); ++v) {
+    const float* q = fibers.vertex(v);
+    if (!finite3(q)) {
+      continue;
+    }
+    for (int k = 0; k < 3; ++k) {
+      lo = any ? std::min(lo, double(q[k])) : q[k];
+      hi = any ? std::max(hi, double(q[k])) : q[k];
+      any = true;
+    }
+  }
+  const double reach = std::max(std::abs(lo), std::abs(hi)) / p.voxelSize +
+    p.fiberRadius / p.voxelSize + p.closingSteps + p.dilationSteps + 16;
+  if (reach > double(1 << 19)) {
+    std::ostringstream s;
+    s << "VoxelSize " << p.voxelSize << " mm is too small for fibers reaching " << std::max(std::abs(lo), std::abs(hi))
+      << " mm from the origin (at most 2^19 voxels per axis)";
+    bad(s.str());
+  }
+  return p;
+}
+
+FiberVolume rasterizeFibers(const FiberView& fibers, const std::vector<int64_t>& fiberIds,
+  const FiberHullParams& p, Progress& prog, std::vector<std::string>& warnings)
+{
+  FiberVolume out;
+  const double h = p.voxelSize, invH = 1.0 / h;
+  out.voxelSize = h;
+  out.radius = p.fiberRadius;
+  const size_t nfib = fiberIds.empty() ? fibers.numFibers : fiberIds.size();
+  if (fibers.numVertices() >= size_t(std::numeric_limits<uint32_t>::max())) {
+    throw GeometryError("more than 2^32 fiber points");
+  }
+  auto fiberAt = [&](size_t i) { return fiberIds.empty() ? int64_t(i) : fiberIds[i]; };
+
+  // --- stamp the segments (parallel, one tree per thread) ---------------------------------
+  Segments seg{ fibers, invH, std::vector<uint64_t>(fibers.numVertices() / 64 + 1, 0) };
+  std::atomic<size_t> nonFinite{ 0 }, singles{ 0 };
+  for (size_t i = 0; i < nfib; ++i) {
+    const int64_t f = fiberAt(i);
+    if (fibers.offsets[f + 1] - fibers.offsets[f] == 1) {
+      const uint32_t s = uint32_t(fibers.offsets[f]);
+      seg.pointBits[s >> 6] |= uint64_t(1) << (s & 63);
+    }
+  }
+  tbb::enumerable_thread_specific<std::unique_ptr<PackedTree>> trees(
+    [] { return std::unique_ptr<PackedTree>(new PackedTree(kNone)); });
+  std::atomic<size_t> done{ 0 };
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, nfib, 64), [&](const tbb::blocked_range<size_t>& r) {
+    if (prog.aborted()) {
+      return;
+    }
+    openvdb::tree::ValueAccessor<PackedTree> acc(*trees.local());
+    size_t bad = 0, single = 0;
+    for (size_t i = r.begin(); i < r.end(); ++i) {
+      const int64_t f = fiberAt(i);
+      const int64_t v0 = fibers.offsets[f], v1 = fibers.offsets[f + 1];
+      double a[3], b[3];
+      if (v1 - v0 == 1) {
+        const float* q = fibers.vertex(size_t(v0));
+        if (finite3(q)) {
+          ++single;
+          seg.get(uint32_t(v0), a, b);
+          stampSegment(acc, uint32_t(v0), a, b);
+        } else {
+          ++bad;
+        }
+        continue;
+      }
+      for (int64_t v = v0; v < v1; ++v) {
+        bad += finite3(fibers.vertex(size_t(v))) ? 0 : 1;
+      }
+      for (int64_t v = v0; v + 1 < v1; ++v) {
+        if (!finite3(fibers.vertex(size_t(v))) || !finite3(fibers.vertex(size_t(v + 1)))) {
+          continue;
+        }
+        seg.get(uint32_t(v), a, b);
+        stampSegment(acc, uint32_t(v), a, b);
+      }
+    }
+    nonFinite += bad;
+    singles += single;
+    done += r.size();
+  });
+  prog.report(0.3);
+  prog.stage("stamp segments");
+  if (nonFinite) {
+    warnings.push_back(std::to_string(nonFinite.load()) +
+      " fiber points are not finite (NaN or infinite); the segments touching them are skipped");
+  }
+  if (singles) {
+    warnings.push_back(std::to_string(singles.load()) +
+      " fibers have a single point; each is rasterized as a ball of the rasterization radius");
+  }
+  std::unique_ptr<PackedTree> packed;
+  for (auto& t : trees) {
+    if (!packed) {
+      packed = std::move(t);
+      continue;
+    }
+    openvdb::tree::ValueAccessor<PackedTree> acc(*packed);
+    for (auto leaf = t->cbeginLeaf(); leaf; ++leaf) {
+      auto* dst = acc.touchLeaf(leaf->origin());
+      for (auto it = leaf->cbeginValueOn(); it; ++it) {
+        const openvdb::Index i = it.pos();
+        if (!dst->isValueOn(i) || *it < dst->getValue(i)) {
+          dst->setValueOn(i, *it);
+        }
+      }
+    }
+    t.reset();
+  }
+  if (!packed || packed->empty()) {
+    return out; // no finite fiber point
+  }
+  prog.report(0.35);
+  prog.stage("merge thread trees");
+
+  // --- grow the band and propagate the closest segment ------------------------------------
+  const double bandVox = p.fiberRadius * invH + p.closingSteps + p.dilationSteps + 3.0;
+  const int layers = int(std::ceil(bandVox + 0.87));
+  {
+    const double estimate = double(packed->activeVoxelCount()) * (2.0 * layers + 1);
+    if (estimate > 4e9) {
+      std::ostringstream s;
+      s << "VoxelSize " << h << " mm is too small for these fibers (a band of about " << estimate
+        << " voxels); increase it";
+      throw GeometryError(s.str());
+    }
+  }
+  openvdb::tools::dilateActiveValues(*packed, layers, openvdb::tools::NN_FACE_EDGE_VERTEX, openvdb::tools::IGNORE_TILES);
+  prog.check();
+  prog.stage("dilate band");
+  out.activeVoxels = size_t(packed->activeVoxelCount());
+  {
+    using LeafT = PackedTree::LeafNodeType;
+    openvdb::tree::LeafManager<PackedTree> mgr(*packed, 1);
+    for (int iter = 0; iter < layers + 2; ++iter) {
+      mgr.syncAllBuffers();
+      std::atomic<size_t> changed{ 0 };
+      tbb::parallel_for(mgr.leafRange(8), [&](const openvdb::tree::LeafManager<PackedTree>::LeafRange& r) {
+        if (prog.aborted()) {
+          return;
+        }
+        openvdb::tree::ValueAccessor<const PackedTree> acc(*packed);
+        int64_t pad[10][10][10];
+        size_t ch = 0;
+        for (auto leaf = r.begin(); leaf; ++leaf) {
+          const LeafT& L = *leaf;
+          const openvdb::Coord o = L.origin();
+          for (int x = -1; x <= 8; ++x) {
+            for (int y = -1; y <= 8; ++y) {
+              for (int z = -1; z <= 8; ++z) {
+                const bool in = x >= 0 && x < 8 && y >= 0 && y < 8 && z >= 0 && z < 8;
+                pad[x + 1][y + 1][z + 1] = in ? L.getValue(LeafT::coordToOffset(o + openvdb::Coord(x, y, z)))
+                                              : acc.getValue(o + openvdb::Coord(x, y, z));
+              }
+            }
+          }
+          int64_t* aux = leaf.buffer(1).data();
+          for (auto it = L.cbeginValueOn(); it; ++it) {
+            const openvdb::Coord c = it.getCoord();
+            const int x = c[0] - o[0] + 1, y = c[1] - o[1] + 1, z = c[2] - o[2] + 1;
+            const int64_t cur = pad[x][y][z];
+            int64_t best = cur;
+            uint32_t seen[27];
+            int ns = 0;
+            if (cur != kNone) {
+              seen[ns++] = idOf(cur);
+            }
+            for (int dx = -1; dx <= 1; ++dx) {
+              for (int dy = -1; dy <= 1; ++dy) {
+                for (int dz = -1; dz <= 1; ++dz) {
+                  const int64_t nv = pad[x + dx][y + dy][z + dz];
+                  if (nv == kNone) {
+                    continue;
+                  }
+                  const uint32_t id = idOf(nv);
+                  bool dup = false;
+                  for (int q = 0; q < ns && !dup; ++q) {
+                    dup = seen[q] == id;
+                  }
+                  if (dup) {
+                    continue;
+                  }
+                  seen[ns++] = id;
+                  const int64_t cand = pack(seg.dist2(c, id), id);
+                  best = std::min(best, cand);
+                }
+              }
+            }
+            if (best != cur) {
+              aux[it.pos()] = best;
+              ++ch;
+            }
+          }
+        }
+        changed += ch;
+      });
+      mgr.swapLeafBuffer(1);
+      prog.report(0.35 + 0.3 * double(iter + 1) / double(layers + 2));
+      if (changed == 0) {
+        break;
+      }
+    }
+  }
+  prog.check();
+  prog.stage("closest-segment sweeps");
+
+  // --- the fibers' signed distance (mm) ---------------------------------------------------
+  const float bg = float(bandVox * h);
+  const float radius = float(p.fiberRadius);
+  openvdb::FloatTree::Ptr ftree(new openvdb::FloatTree(*packed, bg, openvdb::TopologyCopy()));
+  std::atomic<size_t> insideCount{ 0 };
+  {
+    openvdb::tree::LeafManager<openvdb::FloatTree> mgr(*ftree);
+    mgr.foreach([&](openvdb::FloatTree::LeafNodeType& leaf, size_t) {
+      const PackedTree::LeafNodeType* src = packed->probeConstLeaf(leaf.origin());
+      float* v = leaf.buffer().data();
+      size_t in = 0;
+      for (auto it = leaf.beginValueOn(); it; ++it) {
+        const int64_t pv = src ? src->getValue(it.pos()) : kNone;
+        float d = pv == kNone ? bg : std::min(bg, float(std::sqrt(double(d2Of(pv))) * h) - radius);
+        v[it.pos()] = d;
+        in += d < 0 ? 1 : 0;
+      }
+      insideCount += in;
+    });
+  }
+  packed.reset();
+  out.fiberVolume = double(insideCount.load()) * h * h * h;
+  out.fiberSdf = openvdb::FloatGrid::create(ftree);
+  out.fiberSdf->setTransform(gridTransform(h));
+  out.fiberSdf->setGridClass(openvdb::GRID_LEVEL_SET);
+  prog.report(0.7);
+  prog.stage("fiber distance grid");
+
+  // --- closing by c voxels and dilation by d ----------------------------------------------
+  const int c = p.closingSteps, d = p.dilationSteps;
+  if (c + d > 0 && insideCount > 0) {
+    openvdb::FloatGrid::Ptr psi = openvdb::tools::sdfToSdf(*out.fiberSdf, float((c + d) * h));
+    clampLevelSet(*psi, bg);
+    prog.report(0.85);
+    if (c > 0) {
+      psi = openvdb::tools::sdfToSdf(*psi, float(-c * h));
+      clampLevelSet(*psi, bg);
+    }
+    // United with the tubes: the hull contains the rasterized fibers by construction.
+    openvdb::tree::LeafManager<openvdb::FloatTree> mgr(psi->tree());
+    mgr.foreach([&](openvdb::FloatTree::LeafNodeType& leaf, size_t) {
+      const auto* f = out.fiberSdf->tree().probeConstLeaf(leaf.origin());
+      if (!f) {
+        return;
+      }
+      float* v = leaf.buffer().data();
+      for (auto it = leaf.beginValueOn(); it; ++it) {
+        v[it.pos()] = std::min(v[it.pos()], f->getValue(it.pos()));
+      }
+    });
+    out.hullSdf = psi;
+  } else {
+    out.hullSdf = out.fiberSdf->deepCopy();
+  }
+  out.hullSdf->setTransform(gridTransform(h));
+  out.hullSdf->setGridClass(openvdb::GRID_LEVEL_SET);
+  prog.report(1.0);
+  prog.stage("closing (fast sweeping)");
+  return out;
+}
+
+} // namespace detail
+
+double automaticVoxelSize(const FiberView& fibers)
+{
+  double lo[3] = { 0, 0, 0 }, hi[3] = { 0, 0, 0 };
+  bool any = false;
+  for (size_t v = 0; v < fibers.numVertices(); ++v) {
+    const float* q = fibers.vertex(v);
+    if (!detail::finite3(q)) {
+      continue;
+    }
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = any ? std::min(lo[k], double(q[k])) : q[k];
+      hi[k] = any ? std::max(hi[k], double(q[k])) : q[k];
+    }
+    any = true;
+  }
+  const double side = std::max({ hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2] });
+  if (!any || !(side > 1e-6)) {
+    return 1.0;
+  }
+  return std::max(0.05, side / 100.0);
+}
+
+} // namespace be

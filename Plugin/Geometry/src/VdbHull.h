@@ -1,0 +1,51 @@
+// Internal: the sparse-volume stages of the hull, shared by FiberHull, FiberDistance and
+// BundleIntersection. Index space of every grid: voxel centres at integer multiples of the
+// voxel size h (world = index * h), so grids of one run line up.
+#pragma once
+#include "be/FiberHull.h"
+#include "Progress.h"
+
+#include <openvdb/openvdb.h>
+
+#include <string>
+#include <vector>
+
+namespace be {
+namespace detail {
+
+/// Fibers rasterized and closed. fiberSdf: distance to the fiber polylines minus the radius
+/// (mm; negative inside the tubes), exact up to the closest-segment propagation, in a band
+/// reaching `band` mm outside the tubes. hullSdf: signed distance of the closed (and dilated)
+/// fiber volume united with the tubes, in a narrow band. Both background +band.
+struct FiberVolume {
+  openvdb::FloatGrid::Ptr fiberSdf;
+  openvdb::FloatGrid::Ptr hullSdf;
+  double voxelSize = 0;
+  double radius = 0;
+  double fiberVolume = 0; ///< mm^3: voxels with fiberSdf < 0
+  size_t activeVoxels = 0;
+};
+
+/// Validated, resolved parameters (voxel size and radius filled in). Throws GeometryError.
+FiberHullParams resolveHullParams(const FiberView& fibers, const FiberHullParams& p,
+  std::vector<std::string>& warnings);
+
+/// Rasterizes the given fibers (all when fiberIds is empty) and builds both volumes. Progress
+/// fills prog's current range. Returns empty grids (null) when no fiber has a finite point.
+FiberVolume rasterizeFibers(const FiberView& fibers, const std::vector<int64_t>& fiberIds,
+  const FiberHullParams& resolved, Progress& prog, std::vector<std::string>& warnings);
+
+/// Marching tetrahedra (Kuhn's six-tetrahedron split of every cube, which conforms across
+/// cubes) on the zero level set of sdf: a closed, manifold, non-self-intersecting surface,
+/// oriented toward positive values. Vertices never sit closer than 1% of an edge to a grid
+/// point, which keeps triangles non-degenerate.
+void marchingTetrahedra(const openvdb::FloatGrid& sdf, TriangleMesh& mesh, Progress* prog = nullptr);
+
+/// Trilinear sample of a level set at a world position (mm).
+float sampleWorld(const openvdb::FloatGrid::ConstAccessor& acc, double invH, const float* p);
+
+/// Replaces +-inf/huge values by +-bg and sets the background to bg (level-set style).
+void clampLevelSet(openvdb::FloatGrid& grid, float bg);
+
+} // namespace detail
+} // namespace be

@@ -1,0 +1,108 @@
+/**
+ * @class vtkBEStreamtubesMapper
+ * @brief Draws polylines as shaded streamtubes built by a geometry shader.
+ *
+ * A vtkCompositePolyDataMapper2 whose helpers (vtkBEStreamtubesMapperHelper) send the
+ * polylines' segments as GL_LINES and let a geometry shader emit, for each segment, a
+ * view-oriented triangle strip of width 2*TubeRadius (world units) plus, where the strip alone
+ * would leave a gap or read as flat (fiber ends, sharp turns, segments pointing at the camera),
+ * a screen-aligned quad that the fragment shader turns into a ray-cast sphere of the same
+ * radius. The fragment shader reconstructs the tube's normal across the strip, lights it with
+ * the renderer's lights (VTK's own lighting code), draws a black outline band and writes the
+ * depth of the round surface, so tubes intersect each other and surfaces correctly.
+ *
+ * Vertices, polygons and strips of the input are drawn exactly as vtkCompositePolyDataMapper2
+ * draws them, so non-line input keeps the usual surface look. Point picking, and lines with
+ * RenderLinesAsTubes on, also fall back to VTK's own line drawing.
+ *
+ * TubeRadius, OutlineWidth, ColorCoding and MaxDistance are shader uniforms: changing them
+ * neither modifies this mapper nor rebuilds any buffer or shader. Changing the names of the
+ * ISMI or distance arrays rebuilds the vertex buffers (not the pipeline).
+ */
+#ifndef vtkBEStreamtubesMapper_h
+#define vtkBEStreamtubesMapper_h
+
+#include "BundleExplorerRepresentationsModule.h" // for export macro
+#include "vtkCompositePolyDataMapper2.h"
+
+#include <string> // for std::string
+
+class BUNDLEEXPLORERREPRESENTATIONS_EXPORT vtkBEStreamtubesMapper
+  : public vtkCompositePolyDataMapper2
+{
+public:
+  static vtkBEStreamtubesMapper* New();
+  vtkTypeMacro(vtkBEStreamtubesMapper, vtkCompositePolyDataMapper2);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// How the tubes are colored. COLOR_MAP is the mapper's usual coloring (solid color or the
+  /// selected array through the lookup table).
+  enum ColorCodings
+  {
+    COLOR_MAP = 0,
+    DIRECTION = 1,    ///< |tangent| as RGB (x red, y green, z blue), from model coordinates
+    ISMI = 2,         ///< ISMI array: 0 isotropic white, 1 single fiber yellow, 2 multiple red
+    HULL_DISTANCE = 3 ///< |distance| array: red at 0 to white at MaxDistance and beyond
+  };
+
+  ///@{
+  /// Tube radius in world (model) units. Default 0.25. Uniform only: no Modified().
+  void SetTubeRadius(double r) { this->TubeRadius = r > 0.0 ? r : 0.0; }
+  double GetTubeRadius() const { return this->TubeRadius; }
+  ///@}
+
+  ///@{
+  /// Width of the black outline band as a fraction of the tube radius, 0 (off) to 1.
+  /// Default 0.15. Uniform only.
+  void SetOutlineWidth(double w) { this->OutlineWidth = w < 0.0 ? 0.0 : (w > 1.0 ? 1.0 : w); }
+  double GetOutlineWidth() const { return this->OutlineWidth; }
+  ///@}
+
+  ///@{
+  /// One of ColorCodings. Default COLOR_MAP. Uniform only.
+  void SetColorCoding(int c) { this->ColorCoding = (c < COLOR_MAP || c > HULL_DISTANCE) ? COLOR_MAP : c; }
+  int GetColorCoding() const { return this->ColorCoding; }
+  ///@}
+
+  ///@{
+  /// Distance at which the HULL_DISTANCE coding reaches white. Default 5. Uniform only.
+  void SetMaxDistance(double d) { this->MaxDistance = d > 1e-12 ? d : 1e-12; }
+  double GetMaxDistance() const { return this->MaxDistance; }
+  ///@}
+
+  ///@{
+  /// Point arrays read by the ISMI and HULL_DISTANCE codings. Defaults "ISMI" and
+  /// "HullDistance". A missing array draws the lookup table's NaN color (grey without one).
+  void SetISMIArrayName(const char* name);
+  const char* GetISMIArrayName() const { return this->ISMIArrayName.c_str(); }
+  void SetDistanceArrayName(const char* name);
+  const char* GetDistanceArrayName() const { return this->DistanceArrayName.c_str(); }
+  ///@}
+
+  /// When the value arrays were last renamed (helpers rebuild their buffers after it).
+  vtkMTimeType GetValueArraysTime() const { return this->ValueArraysTime.GetMTime(); }
+
+  /// Bytes of vertex and index buffers this mapper's helpers hold on the GPU (0 before the
+  /// first render). For the benchmark.
+  size_t GetGPUBufferBytes();
+
+protected:
+  vtkBEStreamtubesMapper();
+  ~vtkBEStreamtubesMapper() override;
+
+  vtkCompositeMapperHelper2* CreateHelper() override;
+
+  double TubeRadius = 0.25;
+  double OutlineWidth = 0.15;
+  int ColorCoding = COLOR_MAP;
+  double MaxDistance = 5.0;
+  std::string ISMIArrayName = "ISMI";
+  std::string DistanceArrayName = "HullDistance";
+  vtkTimeStamp ValueArraysTime;
+
+private:
+  vtkBEStreamtubesMapper(const vtkBEStreamtubesMapper&) = delete;
+  void operator=(const vtkBEStreamtubesMapper&) = delete;
+};
+
+#endif
