@@ -79,15 +79,17 @@
         <Documentation>At most this many peaks per voxel (default 3).</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="ISMIGFAThreshold" command="SetISMIGFAThreshold"
-                            number_of_elements="1" default_values="0.1">
+                            number_of_elements="1" default_values="0.35">
         <DoubleRangeDomain name="range" min="0.001" max="1"/>
-        <Documentation>ISMI: voxels with GFA below this are isotropic (default 0.1).</Documentation>
+        <Documentation>ISMI: voxels with GFA below this are isotropic (default 0.35, between the
+          phantom's noise-only background, GFA up to ~0.29, and its fiber voxels at b=3000 and
+          SNR 30; data at b~1000 needs a lower value).</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="ISMIMultipleRatio" command="SetISMIMultipleRatio"
-                            number_of_elements="1" default_values="0.5">
+                            number_of_elements="1" default_values="0.6">
         <DoubleRangeDomain name="range" min="0.01" max="1"/>
         <Documentation>ISMI: a voxel is multiple-fiber when its second peak reaches this
-          fraction of the first (default 0.5).</Documentation>
+          fraction of the first (default 0.6).</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="SphereSubdivisions" command="SetSphereSubdivisions"
                          number_of_elements="1" default_values="4" panel_visibility="advanced">

@@ -54,10 +54,11 @@ public:
   /// At most this many peaks per voxel (1..3). Default 3.
   vtkSetClampMacro(MaxPeaks, int, 1, 3);
   vtkGetMacro(MaxPeaks, int);
-  /// ISMI: GFA below this is isotropic. Default 0.1.
+  /// ISMI: GFA below this is isotropic. Default 0.35 (between the phantom's noise-only
+  /// background and its fiber voxels at b=3000; lower it for b~1000 data).
   vtkSetClampMacro(ISMIGFAThreshold, double, 1e-6, 1.0);
   vtkGetMacro(ISMIGFAThreshold, double);
-  /// ISMI: second/first peak ratio from which a voxel is multiple-fiber. Default 0.5.
+  /// ISMI: second/first peak ratio from which a voxel is multiple-fiber. Default 0.6.
   vtkSetClampMacro(ISMIMultipleRatio, double, 1e-6, 1.0);
   vtkGetMacro(ISMIMultipleRatio, double);
   /// Icosphere subdivisions of the peak search sphere. Default 4 (2562 vertices).
@@ -78,8 +79,8 @@ protected:
   double MinSeparationAngle = 25.0;
   double RelativePeakThreshold = 0.5;
   int MaxPeaks = 3;
-  double ISMIGFAThreshold = 0.1;
-  double ISMIMultipleRatio = 0.5;
+  double ISMIGFAThreshold = 0.35;
+  double ISMIMultipleRatio = 0.6;
   int SphereSubdivisions = 4;
 
 private:
