@@ -1,9 +1,10 @@
 """BundleExplorer demo on the built-in phantom (run through scripts/demo.sh).
 
 Loads the HARDI phantom (two bundles crossing at 60 degrees, as the paper's pyramidal tract and
-corpus callosum), writes its ground-truth fibers as an MRtrix .tck with the plugin's writer,
-reads the tractogram back with the plugin's reader, renders screenshots and saves a ParaView
-state file to continue interactively (paraview --state=OUT/bundleexplorer.pvsm).
+corpus callosum), fits the HARDI model (CSA ODF, peaks, ISMI), tracks both bundles from seed
+spheres, writes them as .tck/.trk with the plugin's writers and reads them back, renders
+screenshots and saves a ParaView state file to continue interactively
+(paraview --state=OUT/bundleexplorer.pvsm).
 
 Usage: pvpython scripts/demo.py OUTDIR PLUGIN [--server PORT]
 """
@@ -38,16 +39,31 @@ info = phantom.GetDataInformation()
 progress("  %d voxels x %d volumes" % (info.GetNumberOfPoints(),
                                        phantom.PointData["DWI"].GetNumberOfComponents()))
 
-tck = os.path.join(out, "phantom_fibers.tck")
-trk = os.path.join(out, "phantom_fibers.trk")
-progress("writing the ground-truth fibers to %s (MRtrix) and %s (TrackVis)" % (tck, trk))
-SaveData(tck, proxy=OutputPort(phantom, 1))
-SaveData(trk, proxy=OutputPort(phantom, 1))
-# The .trk keeps the per-fiber "Bundle" property; read it back as a user would.
-fibers = TractogramReader(registrationName="Fibers", FileNames=[trk])
-fibers.UpdatePipeline()
-progress("  read back %d streamlines, %d points" % (fibers.GetDataInformation().GetNumberOfCells(),
-                                                   fibers.GetDataInformation().GetNumberOfPoints()))
+progress("HARDI model: CSA Q-ball ODF (order 6), GFA, peaks, ISMI per voxel")
+model = HARDIModel(registrationName="HARDIModel", Input=phantom)
+model.UpdatePipeline()
+
+# Two bundles, as the paper's pyramidal tract and corpus callosum: one seed sphere in each,
+# away from the crossing.
+progress("tracking bundle 0 (along x) and bundle 1 (at 60 degrees)")
+tract0 = FiberTracking(registrationName="Bundle0", Input=model, SeedCenter=[-30, 0, 0],
+                       SeedRadius=6, SeedsPerVoxel=2)
+tract1 = FiberTracking(registrationName="Bundle1", Input=model, SeedCenter=[15, 26, 0],
+                       SeedRadius=6, SeedsPerVoxel=2)
+for t in (tract0, tract1):
+    t.UpdatePipeline()
+progress("  %d + %d fibers" % (tract0.GetDataInformation().GetNumberOfCells(),
+                                tract1.GetDataInformation().GetNumberOfCells()))
+
+tck = os.path.join(out, "bundle0.tck")
+trk = os.path.join(out, "bundle1.trk")
+progress("writing %s (MRtrix) and %s (TrackVis) and reading them back" % (tck, trk))
+SaveData(tck, proxy=tract0)
+SaveData(trk, proxy=tract1)
+fibers0 = TractogramReader(registrationName="Bundle0File", FileNames=[tck])
+fibers1 = TractogramReader(registrationName="Bundle1File", FileNames=[trk])
+for f in (fibers0, fibers1):
+    f.UpdatePipeline()
 
 view = GetActiveViewOrCreate("RenderView")
 view.ViewSize = [1024, 768]
@@ -69,12 +85,16 @@ lut.ApplyPreset("Grayscale", True)
 lut.RescaleTransferFunction(0.0, 3.0)
 lut.AutomaticRescaleRangeMode = "Never"
 
-fd = Show(fibers, view)
-ColorBy(fd, ("CELLS", "Bundle"))
-blut = GetColorTransferFunction("Bundle")
-blut.ApplyPreset("Rainbow Uniform", True)
-blut.RescaleTransferFunction(0.0, 2.0)
-fd.LineWidth = 2.0
+# Fibers colored by the ISMI class along them (paper: isotropic white, single yellow,
+# multiple red).
+ismi_lut = GetColorTransferFunction("ISMI")
+ismi_lut.InterpretValuesAsCategories = 1
+ismi_lut.Annotations = ["0", "isotropic", "1", "single fiber", "2", "multiple fibers"]
+ismi_lut.IndexedColors = [1.0, 1.0, 1.0, 1.0, 0.9, 0.1, 0.9, 0.1, 0.1]
+for t in (tract0, tract1):
+    fd = Show(t, view)
+    ColorBy(fd, ("POINTS", "ISMI"))
+    fd.LineWidth = 2.0
 outline = Show(phantom, view)
 outline.SetRepresentationType("Outline")
 outline.ColorArrayName = [None, ""]
