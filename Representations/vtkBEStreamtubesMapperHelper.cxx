@@ -241,6 +241,17 @@ bool vtkBEStreamtubesMapperHelper::PointPickingLines(vtkOpenGLHelper& cellBO, vt
 }
 
 //------------------------------------------------------------------------------
+int vtkBEStreamtubesMapperHelper::ActiveColorCoding(vtkOpenGLHelper& cellBO)
+{
+  // the selection highlight keeps the selection color
+  if (!this->Parent || &cellBO == &this->SelectionPrimitives[PrimitiveLines])
+  {
+    return vtkBEStreamtubesMapper::COLOR_MAP;
+  }
+  return this->GetStreamtubesParent()->GetColorCoding();
+}
+
+//------------------------------------------------------------------------------
 void vtkBEStreamtubesMapperHelper::GetShaderTemplate(
   std::map<vtkShader::Type, vtkShader*> shaders, vtkRenderer* ren, vtkActor* act)
 {
@@ -272,7 +283,22 @@ void vtkBEStreamtubesMapperHelper::ReplaceShaderValues(
   }
 
   std::string VS = shaders[vtkShader::Vertex]->GetSource();
+  std::string GS = shaders[vtkShader::Geometry]->GetSource();
   std::string FS = shaders[vtkShader::Fragment]->GetSource();
+
+  // Compile-time variants, because llvmpipe runs both sides of every branch: the
+  // ISMI/distance attribute and its varyings exist only when uploaded, and only the active
+  // color coding's code is there (switching codings recompiles this shader, nothing else).
+  std::string defines = "//VTK::System::Dec\n#define BE_COLOR_CODING " +
+    std::to_string(this->ActiveColorCoding(*this->LastBoundBO)) + "\n";
+  if (this->UploadValues)
+  {
+    defines += "#define BE_VALUES\n";
+  }
+  for (std::string* src : { &VS, &GS, &FS })
+  {
+    vtkShaderProgram::Substitute(*src, "//VTK::System::Dec", defines);
+  }
 
   // Keep VTK's tags where VTK's code must still go in after ours.
   vtkShaderProgram::Substitute(
@@ -297,14 +323,28 @@ void vtkBEStreamtubesMapperHelper::ReplaceShaderValues(
     FS, "//VTK::Light::Impl", "//VTK::Light::Impl\n" + Section(vtkBEStreamtubesFS, "Light"));
 
   shaders[vtkShader::Vertex]->SetSource(VS);
+  shaders[vtkShader::Geometry]->SetSource(GS);
   shaders[vtkShader::Fragment]->SetSource(FS);
 
   this->Superclass::ReplaceShaderValues(shaders, ren, act);
 
+  // VTK's Phong loop computes a pow() per light even when the specular intensity is 0
+  // (ParaView's default), a good part of this shader's cost on llvmpipe: drop those terms
+  // then (they are multiplied by 0, so the image is the same). Any property change rebuilds
+  // the shaders anyway (vtkOpenGLPolyDataMapper checks the property's mtime).
+  if (act->GetProperty()->GetSpecular() == 0.0)
+  {
+    FS = shaders[vtkShader::Fragment]->GetSource();
+    static const std::regex specularTerm(
+      "\\n[ ]*sf = sign\\(df\\)\\*pow\\([^;]*\\);\\n[ ]*specular \\+= \\(sf \\* lightColor[0-9]+\\);");
+    FS = std::regex_replace(FS, specularTerm, "");
+    shaders[vtkShader::Fragment]->SetSource(FS);
+  }
+
   // VTK passes its per-vertex outputs through as "x[i]", i the input vertex of the emitted
   // one; the tube's quad reaches past the segment's end points, so interpolate along the
   // segment instead (beT, see the geometry shader). Integer outputs (ids) stay as they are.
-  std::string GS = shaders[vtkShader::Geometry]->GetSource();
+  GS = shaders[vtkShader::Geometry]->GetSource();
   static const std::regex passThrough("([A-Za-z_][A-Za-z0-9_]*)\\[i\\]");
   std::string rewritten;
   auto begin = std::sregex_iterator(GS.begin(), GS.end(), passThrough);
@@ -326,6 +366,11 @@ void vtkBEStreamtubesMapperHelper::ReplaceShaderValues(
   }
   rewritten += GS.substr(last);
   shaders[vtkShader::Geometry]->SetSource(rewritten);
+  if (getenv("BE_DUMP_SHADERS"))
+  {
+    cerr << "=== VS\n" << shaders[vtkShader::Vertex]->GetSource() << "\n=== GS\n" << rewritten
+         << "\n=== FS\n" << shaders[vtkShader::Fragment]->GetSource() << endl;
+  }
 }
 
 //------------------------------------------------------------------------------
@@ -364,6 +409,8 @@ bool vtkBEStreamtubesMapperHelper::GetNeedToRebuildShaders(
   key |= this->VBOs->GetNumberOfComponents("scalarColor") ? 0x20u : 0u;
   key |= static_cast<unsigned int>(this->VBOs->GetNumberOfComponents("tcoord") % 4) << 9;
   key |= act->GetBackfaceProperty() ? 0x2000u : 0u;
+  key |= this->UploadValues ? 0x4000u : 0u;
+  key |= static_cast<unsigned int>(this->ActiveColorCoding(cellBO)) << 16;
 
   vtkMTimeType passTime = this->GetRenderPassStageMTime(act, &cellBO);
   if (cellBO.Program == nullptr || cellBO.ShaderSourceTime < this->GetMTime() ||
@@ -400,11 +447,6 @@ void vtkBEStreamtubesMapperHelper::SetMapperShaderParameters(
   {
     prog->SetUniformf("beOutline", static_cast<float>(parent->GetOutlineWidth()));
   }
-  if (prog->IsUniformUsed("beColorCoding"))
-  {
-    // the highlight keeps the selection color
-    prog->SetUniformi("beColorCoding", this->DrawingSelection ? 0 : parent->GetColorCoding());
-  }
   if (prog->IsUniformUsed("beMaxDistance"))
   {
     prog->SetUniformf("beMaxDistance", static_cast<float>(parent->GetMaxDistance()));
@@ -436,7 +478,7 @@ void vtkBEStreamtubesMapperHelper::SetCameraShaderParameters(
 {
   this->Superclass::SetCameraShaderParameters(cellBO, ren, act);
   vtkShaderProgram* prog = cellBO.Program;
-  if (!prog || !prog->IsUniformUsed("beVCDC"))
+  if (!prog || !(prog->IsUniformUsed("beVCDC") || prog->IsUniformUsed("beDepthZ")))
   {
     return;
   }
@@ -483,7 +525,23 @@ void vtkBEStreamtubesMapperHelper::SetCameraShaderParameters(
     vbovc->DeepCopy(mcvc);
   }
 
-  prog->SetUniformMatrix("beVCDC", vcdc);
+  if (prog->IsUniformUsed("beVCDC"))
+  {
+    prog->SetUniformMatrix("beVCDC", vcdc);
+  }
+  if (prog->IsUniformUsed("beDepthZ"))
+  {
+    // GLSL (M * v).z sums M[j][2] * v[j]; M[j] is row j of VTK's (transposed) key matrix
+    float z[4];
+    float w[4];
+    for (int j = 0; j < 4; ++j)
+    {
+      z[j] = static_cast<float>(vcdc->GetElement(j, 2));
+      w[j] = static_cast<float>(vcdc->GetElement(j, 3));
+    }
+    prog->SetUniform4f("beDepthZ", z);
+    prog->SetUniform4f("beDepthW", w);
+  }
   if (prog->IsUniformUsed("beTangentVCMC"))
   {
     vtkNew<vtkMatrix3x3> inverse;

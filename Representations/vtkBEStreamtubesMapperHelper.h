@@ -42,6 +42,9 @@ protected:
   /// True when cellBO's lines are drawn as streamtubes in the current pass.
   bool DrawsTubes(vtkOpenGLHelper& cellBO, vtkRenderer* ren, vtkActor* act);
 
+  /// The color coding cellBO's shader is built for.
+  int ActiveColorCoding(vtkOpenGLHelper& cellBO);
+
   /// True when cellBO's lines are drawn as points for point picking.
   bool PointPickingLines(vtkOpenGLHelper& cellBO, vtkRenderer* ren);
 

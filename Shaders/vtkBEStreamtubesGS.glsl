@@ -44,18 +44,23 @@ uniform int beParallel;
 
 in vec4 bePosV[];
 in vec4 beTanV[];
+#ifdef BE_VALUES
 in vec2 beValV[];
+#endif
 
 out vec3 bePlaneVC;     // position on the quad (view coordinates), on the pixel's ray
 flat out vec4 bePrimA;  // first vertex (xyz), flags (w; see beFlags in the fragment shader)
 flat out vec4 bePrimB;  // unit axis (xyz), length (w)
 flat out vec3 beMiter0; // vertex tangents = normals of the miter planes (view coordinates)
 flat out vec3 beMiter1;
+#ifdef BE_VALUES
 flat out vec4 beValues; // (ISMI, distance) at the first and at the second vertex
+#endif
 
 const float beTurnCos = 0.94; // cos(20 deg) between segment and vertex tangent: a sharp joint
 
 float beT; // position along the segment of the vertex being emitted (see the header)
+
 
 void beEmit(int i, vec3 posVC)
 {
@@ -130,8 +135,8 @@ void main()
 
   vec3 ray0 = beParallel != 0 ? vec3(0.0, 0.0, -1.0) : normalize(p0);
   vec3 ray1 = beParallel != 0 ? vec3(0.0, 0.0, -1.0) : normalize(p1);
-  float w0 = 1.02 * beRadius * beSilhouetteScale(p0); // 2% margin for rasterization
-  float w1 = 1.02 * beRadius * beSilhouetteScale(p1);
+  float w0 = 1.01 * beRadius * beSilhouetteScale(p0); // 1% margin for rasterization
+  float w1 = 1.01 * beRadius * beSilhouetteScale(p1);
   if (w0 == 0.0 || w1 == 0.0)
   {
     return; // the eye is inside the tube
@@ -164,7 +169,9 @@ void main()
   bePrimB = vec4(dir, len);
   beMiter0 = t0;
   beMiter1 = t1;
+#ifdef BE_VALUES
   beValues = vec4(beValV[0], beValV[1]);
+#endif
   beT = tq0;
   beEmit(0, q0 - w0 * side0);
   beEmit(0, q0 + w0 * side0);

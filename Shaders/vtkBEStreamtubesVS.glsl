@@ -5,16 +5,20 @@
 // the fragment shader whenever a geometry shader is present.
 //BE::Dec
 in vec4 beTangentMC;          // unit tangent (model coordinates); w: 1 first, 2 last point
+#ifdef BE_VALUES
 in vec2 beValueMC;            // (ISMI, hull distance); -1e20 where the array is missing
+out vec2 beValV;
+#endif
 uniform mat4 beMCVC;          // VBO coordinates (VTK shifts/scales them) to view coordinates
 uniform mat3 beTangentMCVC;   // model to view coordinates, for directions
 out vec4 bePosV;              // view coordinates
 out vec4 beTanV;              // xyz: tangent in view coordinates, w: end flags
-out vec2 beValV;
 //BE::Impl
   bePosV = beMCVC * vertexMC;
   beTanV = vec4(beTangentMCVC * beTangentMC.xyz, beTangentMC.w);
+#ifdef BE_VALUES
   beValV = beValueMC;
+#endif
 //BE::PickDec
 // Point picking draws the lines' points without the geometry shader; moved to the front of
 // the tube, they are not hidden by it.

@@ -15,8 +15,19 @@ def _on_message(obj, event, text):
 
 
 _ow = vtkOutputWindow.GetInstance()
-_ow.AddObserver(vtkCommand.ErrorEvent, _on_message)
-_ow.AddObserver(vtkCommand.WarningEvent, _on_message)
+_observers = [_ow.AddObserver(vtkCommand.ErrorEvent, _on_message),
+              _ow.AddObserver(vtkCommand.WarningEvent, _on_message)]
+
+
+def _remove_observers():
+    # A Python observer left on VTK's output window outlives the interpreter and crashed
+    # pvpython's exit after a failed test (sys.exit).
+    for o in _observers:
+        _ow.RemoveObserver(o)
+
+
+import atexit
+atexit.register(_remove_observers)
 
 
 def said(pattern):
