@@ -35,8 +35,9 @@ endif()
 
 add_subdirectory(Plugin/Core)
 
-# beGeometry (hull, distance, intersection) needs OpenVDB 10; the fuzz build does not build it.
-if(NOT BE_FUZZ)
+# beGeometry (hull, distance, intersection) needs OpenVDB 10. The fuzz build does not build it,
+# nor (for now) the sanitizer build: OpenVDB under ASan compiles for a very long time on 2 cores.
+if(NOT BE_FUZZ AND NOT BE_SANITIZE)
   list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
   find_package(OpenVDB REQUIRED)
   add_subdirectory(Plugin/Geometry)
