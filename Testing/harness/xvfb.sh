@@ -19,6 +19,9 @@ case "$cmd" in
         kill -0 "$pid" 2>/dev/null || break
         sleep 0.1
       done
+      # Another Xvfb that grabbed the same display a moment earlier makes ours exit: only a
+      # server still alive after a short wait owns the socket.
+      sleep 0.5
       if kill -0 "$pid" 2>/dev/null && [ -e "/tmp/.X11-unix/X$n" ]; then
         echo "$pid" >"$state/xvfb.pid"
         echo ":$n" >"$state/xvfb.display"
