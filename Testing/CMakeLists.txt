@@ -74,10 +74,14 @@ set_tests_properties(hardi_export PROPERTIES FIXTURES_SETUP hardi_export LABELS 
 add_test(NAME hardi_matches_dipy
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/Python/check_hardi_dipy.py ${be_tmp}/hardi_export)
 set_tests_properties(hardi_matches_dipy PROPERTIES FIXTURES_REQUIRED hardi_export LABELS unit)
-add_executable(hardi_no_alloc Unit/hardi_no_alloc.cpp) # replaces operator new: own executable
-target_link_libraries(hardi_no_alloc PRIVATE beCore)
-add_test(NAME hardi_no_alloc COMMAND hardi_no_alloc)
-set_tests_properties(hardi_no_alloc PROPERTIES LABELS unit)
+# Replaces operator new to count allocations, which ASan's allocator forbids
+# (alloc-dealloc-mismatch): normal builds only.
+if(NOT BE_SANITIZE)
+  add_executable(hardi_no_alloc Unit/hardi_no_alloc.cpp)
+  target_link_libraries(hardi_no_alloc PRIVATE beCore)
+  add_test(NAME hardi_no_alloc COMMAND hardi_no_alloc)
+  set_tests_properties(hardi_no_alloc PROPERTIES LABELS unit)
+endif()
 
 if(BE_CORE_ONLY)
   return()
