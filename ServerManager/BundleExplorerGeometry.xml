@@ -6,8 +6,9 @@
                      long_help="Rasterizes the fibers on a sparse grid, closes the volume, extracts a closed manifold surface and smooths it without letting it enter the fibers.">
         The paper's hull: volume rasterization of the fibers (tubes of FiberRadius on a sparse
         OpenVDB grid of VoxelSize), volume filtering (morphological closing by ClosingSteps
-        voxels, dilation by DilationSteps), surface extraction (marching tetrahedra: closed,
-        manifold, no self-intersections) and surface smoothing (SmoothingIterations passes of
+        voxels, dilation by DilationSteps), surface extraction (closed, manifold, free of
+        self-intersections: OpenVDB's dual mesher, checked, with marching tetrahedra as the
+        fallback) and surface smoothing (SmoothingIterations passes of
         SmoothingStrength). With KeepOutsideFibers the rasterized fiber volume is an obstacle
         the smoothed surface may not enter. One outward-oriented triangle surface with point
         Normals per bundle (cell array BundleArrayName) and connected component; cell arrays
@@ -113,7 +114,7 @@
         to the Surface input (another bundle's hull, a segmentation, a Sphere), or, without
         one, to the fibers' own hull computed with the hull properties (each fiber to its own
         bundle's hull when BundleArrayName is present). Exact point-triangle distances (within
-        0.01 mm), as exact far from the surface as near it. A surface that is not closed gives
+        0.02 mm), as exact far from the surface as near it. A surface that is not closed gives
         unsigned distances and a warning. Output point array HullDistance.
       </Documentation>
       <InputProperty name="Input" command="SetInputConnection" port_index="0">

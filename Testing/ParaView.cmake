@@ -48,6 +48,11 @@ foreach(t plugin_proxies io_nibabel writers bad_input sh_dipy tracking hardi_mod
   endif()
 endforeach()
 
+# --- pvpython: hull, distance coloring, bundle intersection (beGeometry) ----------------------
+foreach(t hull hull_editing distance intersection)
+  be_add_pvpython(pvpython_${t} pvpython 400 test_${t}.py)
+endforeach()
+
 # --- render: fixed window and camera, baselines in Testing/Baselines -------------------------
 be_add_pvpython(render_phantom_builtin render 300 test_render.py builtin)
 be_add_test(render_phantom_pvbatch render 300 ${BE_PVBATCH} --force-offscreen-rendering ${be_py}/test_render.py pvbatch)

@@ -175,6 +175,9 @@ int vtkBEBundleIntersection::RequestData(
   mask->SetOrigin(img.origin[0], img.origin[1], img.origin[2]);
   mask->SetSpacing(img.spacing, img.spacing, img.spacing);
   mask->SetExtent(0, img.dims[0] - 1, 0, img.dims[1] - 1, 0, img.dims[2] - 1);
+  // The extent is known only now; downstream image consumers read it from the pipeline too.
+  const int whole[6] = { 0, img.dims[0] - 1, 0, img.dims[1] - 1, 0, img.dims[2] - 1 };
+  outputVector->GetInformationObject(1)->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole, 6);
   vtkNew<vtkUnsignedCharArray> m;
   m->SetName("OverlapMask");
   m->SetNumberOfTuples(static_cast<vtkIdType>(img.mask.size()));

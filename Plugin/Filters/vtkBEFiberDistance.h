@@ -9,7 +9,7 @@
  * each fiber to its own bundle's hull).
  *
  * Output: the input with point array "HullDistance" (float, mm). Exact point-triangle
- * distances (a BVH, within 0.01 mm), as exact far from the surface as near it. A surface that
+ * distances (a BVH, within 0.02 mm), as exact far from the surface as near it. A surface that
  * is not closed gives unsigned distances and a warning; inconsistently oriented closed
  * surfaces are reoriented.
  *

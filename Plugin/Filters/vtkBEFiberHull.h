@@ -4,7 +4,8 @@
  *
  * The paper's hull (§3.3): the fibers are rasterized as tubes of FiberRadius on a sparse grid
  * of VoxelSize, closed by ClosingSteps and dilated by DilationSteps voxels, the surface is
- * extracted (marching tetrahedra: closed, manifold, no self-intersections) and smoothed for
+ * extracted (OpenVDB's dual mesher, checked closed, manifold and free of self-intersections,
+ * marching tetrahedra as the fallback) and smoothed for
  * SmoothingIterations passes of SmoothingStrength; with KeepOutsideFibers no vertex enters
  * the rasterized fiber volume while it is smoothed.
  *

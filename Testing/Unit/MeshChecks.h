@@ -317,8 +317,11 @@ public:
           bins_[size_t(i * ny_ + j)].push_back(int64_t(ti));
     }
   }
-  bool inside(const V3& p) const
+  bool inside(const V3& q) const
   {
+    // Nudged off the grid lines: a ray through a mesh edge would count it twice or not at
+    // all, and fiber points and hull vertices often share round coordinates.
+    const V3 p{ q[0] + 1.2345678e-6 * (1 + std::abs(q[0])), q[1] + 2.3456789e-6 * (1 + std::abs(q[1])), q[2] };
     if (p[0] < lo_[0] || p[1] < lo_[1]) {
       return false;
     }

@@ -13,10 +13,17 @@ struct Surface {
   size_t numTriangles() const { return tris.size() / 3; }
   int64_t add(double x, double y, double z)
   {
-    points.insert(points.end(), { float(x), float(y), float(z) });
+    points.push_back(float(x));
+    points.push_back(float(y));
+    points.push_back(float(z));
     return int64_t(numPoints() - 1);
   }
-  void tri(int64_t a, int64_t b, int64_t c) { tris.insert(tris.end(), { a, b, c }); }
+  void tri(int64_t a, int64_t b, int64_t c)
+  {
+    tris.push_back(a);
+    tris.push_back(b);
+    tris.push_back(c);
+  }
 };
 
 /// Axis-aligned box [-hx,hx]x[-hy,hy]x[-hz,hz], 12 outward triangles; separateFaces gives

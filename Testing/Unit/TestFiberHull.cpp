@@ -239,6 +239,26 @@ TEST(FiberHull, AllPhantomConfigurationsAreClosedManifolds)
   }
 }
 
+TEST(FiberHull, MarchingTetrahedraFallbackIsClosedManifold)
+{
+  // The extractor used when the dual mesher's surface fails its checks, forced here.
+  const Fibers f = fixtures::phantom(be::PhantomConfiguration::Fanning);
+  be::FiberHullParams p;
+  p.extraction = be::FiberHullParams::Extraction::MarchingTetrahedra;
+  const be::FiberHullResult r = be::computeFiberHull(f.view(), p, f.labels.data());
+  p.extraction = be::FiberHullParams::Extraction::Automatic;
+  const be::FiberHullResult dual = be::computeFiberHull(f.view(), p, f.labels.data());
+  std::printf("fanning: marching tetrahedra %zu triangles, dual mesher %zu\n", r.mesh.numTriangles(), dual.mesh.numTriangles());
+  std::vector<meshcheck::Mesh> all;
+  for (int k = 0; k < r.numComponents; ++k) {
+    all.push_back(component(r, k));
+    expectClosedManifold(all.back(), "marching tetrahedra hull " + std::to_string(k));
+  }
+  EXPECT_GE(insideFraction(f, -1, all, 0.5 * r.voxelSize), 0.995);
+  EXPECT_LE(r.hullVolume / r.fiberVolume, 1.6);
+  EXPECT_NEAR(r.hullVolume / dual.hullVolume, 1.0, 0.03);
+}
+
 TEST(FiberHull, SplitFibersGiveOneHullPerComponent)
 {
   Fibers f = fixtures::tube({ 0, 0, 0 }, { 1, 0, 0 }, 4, 80, 40, 0.5, 1);

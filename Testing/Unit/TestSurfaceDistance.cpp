@@ -55,7 +55,7 @@ TEST(SurfaceDistance, BoxIsExactNearAndFar)
     maxErr = std::max(maxErr, std::abs(sd.distance(p.data()) - boxSigned(p, 3, 2, 1)));
   }
   std::printf("box: max |error| %.3g mm\n", maxErr);
-  EXPECT_LT(maxErr, 0.02); // the search may stop 0.01 mm short of proving the exact minimum
+  EXPECT_LT(maxErr, 0.025); // the search may stop 0.02 mm short of proving the exact minimum
 }
 
 TEST(SurfaceDistance, SphereMatchesBruteForceAndRayParity)
@@ -82,11 +82,11 @@ TEST(SurfaceDistance, SphereMatchesBruteForceAndRayParity)
     const double sgn = inside.inside(pts[i]) ? -1 : 1;
     maxErr = std::max(maxErr, std::abs(std::abs(double(out[i])) - ref));
     signErr += (out[i] < 0) != (sgn < 0) && ref > 1e-6 ? 1 : 0;
-    EXPECT_NEAR(sd.distance(pts[i].data()), out[i], 0.02 + 1e-6 * ref);
+    EXPECT_NEAR(sd.distance(pts[i].data()), out[i], 0.025 + 1e-6 * ref);
   }
   std::printf("sphere: max |error| vs brute force %.3g mm over %zu points (up to 3.5 m away), sign errors %zu\n",
     maxErr, pts.size(), signErr);
-  EXPECT_LT(maxErr, 0.02); // the requirement is 0.05 mm
+  EXPECT_LT(maxErr, 0.025); // the requirement is 0.05 mm
   EXPECT_EQ(signErr, 0u);
 }
 
@@ -99,7 +99,7 @@ TEST(SurfaceDistance, OpenSurfaceGivesUnsignedDistances)
   EXPECT_NE(sd.unsignedReason().find("not closed"), std::string::npos) << sd.unsignedReason();
   const meshcheck::Mesh m = meshcheck::toMesh(s.points, s.tris);
   for (const auto& p : randomPoints(500, -3, 3, 5)) {
-    EXPECT_NEAR(sd.distance(p.data()), meshcheck::bruteDistance(m, p), 0.02);
+    EXPECT_NEAR(sd.distance(p.data()), meshcheck::bruteDistance(m, p), 0.025);
   }
 }
 
@@ -122,8 +122,8 @@ TEST(SurfaceDistance, OrientationIsRepairedAndSeamsMerged)
       EXPECT_FALSE(sd.orientationNote().empty());
     }
     const double in[3] = { 0.5, 0.2, -0.3 }, out[3] = { 5, 0, 0 };
-    EXPECT_NEAR(sd.distance(in), -1.5, 0.011) << variant;
-    EXPECT_NEAR(sd.distance(out), 3.0, 0.011) << variant;
+    EXPECT_NEAR(sd.distance(in), -1.5, 0.021) << variant;
+    EXPECT_NEAR(sd.distance(out), 3.0, 0.021) << variant;
   }
 }
 
@@ -148,7 +148,7 @@ TEST(SurfaceDistance, BadInput)
   float o[2];
   sd.distances(q, 2, o);
   EXPECT_TRUE(std::isnan(o[0]));
-  EXPECT_NEAR(o[1], 2.0f, 0.011);
+  EXPECT_NEAR(o[1], 2.0f, 0.021);
 }
 
 TEST(FiberDistance, DefaultHullIsTheFibersOwn)
@@ -208,7 +208,7 @@ TEST(FiberDistance, AnotherSurfaceAndProgress)
   for (size_t i = 0; i < f.numPoints(); ++i) {
     const double dx = f.points[3 * i] - 30.0, dy = f.points[3 * i + 1], dz = f.points[3 * i + 2];
     const double sphereDist = std::sqrt(dx * dx + dy * dy + dz * dz) - 5.0;
-    EXPECT_NEAR(r.distance[i], sphereDist, 0.02); // the polyhedron lies within 0.02 mm of the sphere here
+    EXPECT_NEAR(r.distance[i], sphereDist, 0.045); // polyhedron within 0.02 mm of the sphere, search slack 0.02
   }
   ASSERT_FALSE(seen.empty());
   EXPECT_DOUBLE_EQ(seen.back(), 1.0);

@@ -2,6 +2,8 @@
 
 #include "be/SurfaceDistance.h"
 
+#include "Progress.h"
+
 #include <climits>
 #include <cmath>
 #include <map>
@@ -38,10 +40,13 @@ FiberDistanceResult computeFiberDistance(const FiberView& fibers, const MeshView
     return [&cb, lo, hi](double f) { return cb(lo + (hi - lo) * f); };
   };
   res.distance.assign(fibers.numPoints, std::numeric_limits<float>::quiet_NaN());
+  detail::Progress timer(cb); // only its stage() timing (BE_GEOMETRY_TIMING)
   if (surface) {
     SurfaceDistance sd(*surface);
+    timer.stage("surface search structure");
     noteWarnings(sd, res);
     sd.distances(fibers.points, fibers.numPoints, res.distance.data(), sub(0.0, 1.0));
+    timer.stage("distances");
   } else {
     FiberHullResult h = computeFiberHull(fibers, hullParams, labels, sub(0.0, 0.7));
     res.warnings = h.warnings;

@@ -19,22 +19,6 @@ namespace detail {
 
 namespace {
 
-float gradientWorld(const openvdb::FloatGrid::ConstAccessor& acc, double invH, const float* p, double h, float* g)
-{
-  float q[3] = { p[0], p[1], p[2] };
-  double n2 = 0;
-  for (int a = 0; a < 3; ++a) {
-    q[a] = float(p[a] + 0.5 * h);
-    const float hi = sampleWorld(acc, invH, q);
-    q[a] = float(p[a] - 0.5 * h);
-    const float lo = sampleWorld(acc, invH, q);
-    q[a] = p[a];
-    g[a] = float((hi - lo) / h);
-    n2 += double(g[a]) * g[a];
-  }
-  return float(n2);
-}
-
 /// Pairs of triangles sharing an edge (closed manifold: every edge has exactly two).
 std::vector<std::array<int64_t, 2>> edgeTrianglePairs(const TriangleMesh& m)
 {
@@ -135,10 +119,10 @@ size_t revertFolds(const TriangleMesh& m, const std::vector<std::array<int64_t, 
 } // namespace
 
 /// Taubin (or Laplacian) smoothing with the umbrella operator. With an obstacle, a vertex may
-/// not end where the obstacle's level set is below min(0, its value before the move): such a
-/// move slides onto the obstacle's surface (projection along the gradient), or is shortened
-/// when that fails. Moves that would turn a triangle over are undone, so the constraint
-/// cannot fold the surface where vertices stick to the fibers.
+/// not end where the obstacle's level set is below min(half a voxel, its value before the
+/// move): such a move is shortened (bisection). Moves that would turn a triangle over or fold
+/// it against a neighbour are undone, so the constraint cannot fold the surface where
+/// vertices stick to the fibers.
 void smoothSurface(TriangleMesh& m, const FiberHullParams& p, const openvdb::FloatGrid* obstacle, Progress& prog)
 {
   const size_t n = m.numPoints();
@@ -151,6 +135,7 @@ void smoothSurface(TriangleMesh& m, const FiberHullParams& p, const openvdb::Flo
   std::vector<float> phi, phiNext;
   const double h = obstacle ? obstacle->voxelSize()[0] : 1.0;
   const double invH = 1.0 / h;
+  const float margin = float(0.5 * h);
   if (obstacle) {
     phi.resize(n);
     phiNext.resize(n);
@@ -199,22 +184,13 @@ void smoothSurface(TriangleMesh& m, const FiberHullParams& p, const openvdb::Flo
           if (!obstacle) {
             continue;
           }
-          const float limit = std::min(0.f, phi[v]);
+          // A vertex keeps half a voxel of clearance from the fiber tubes (or what it had, when
+          // it started closer): with triangles about a voxel wide, no triangle can then reach
+          // a fiber's centre line. Moves are shortened, never slid along the tubes (sliding
+          // carries vertices around thin tubes and lets the edges cut across them).
+          const float limit = std::min(margin, phi[v]);
           float ph = sampleWorld(*acc, invH, q);
-          // Slide onto the obstacle's surface.
-          for (int k = 0; k < 4 && ph < limit; ++k) {
-            float g[3];
-            const float g2 = gradientWorld(*acc, invH, q, h, g);
-            if (!(g2 > 1e-6f)) {
-              break;
-            }
-            const float step = (limit - ph + float(1e-3 * h)) / g2;
-            for (int a = 0; a < 3; ++a) {
-              q[a] += step * g[a];
-            }
-            ph = sampleWorld(*acc, invH, q);
-          }
-          if (ph < limit) { // projection failed: shorten the move instead
+          if (ph < limit) {
             double lo = 0, hi = 1;
             for (int s = 0; s < 10; ++s) {
               const double t = 0.5 * (lo + hi);
@@ -244,7 +220,31 @@ void smoothSurface(TriangleMesh& m, const FiberHullParams& p, const openvdb::Flo
     }
     prog.report(double(it + 1) / p.smoothingIterations);
   }
+  // Smoothing moves are checked locally (folds); sheets that pass through each other further
+  // apart are caught here: the vertices around intersecting triangles go back to where the
+  // extraction put them (which intersects nowhere) until nothing intersects.
+  const std::vector<float> original = m.points;
   m.points = std::move(pos);
+  for (int round = 0; round < 20; ++round) {
+    std::vector<std::pair<int64_t, int64_t>> pairs;
+    if (countSelfIntersections(m, 100000, &pairs) == 0) {
+      return;
+    }
+    for (const auto& pr : pairs) {
+      for (int64_t t : { pr.first, pr.second }) {
+        for (int k = 0; k < 3; ++k) {
+          const size_t v = size_t(m.triangles[3 * size_t(t) + k]);
+          for (int64_t j = adj.start[v] - 1; j < adj.start[v + 1]; ++j) {
+            const size_t u = j < adj.start[v] ? v : size_t(adj.nbr[size_t(j)]);
+            std::copy(&original[3 * u], &original[3 * u] + 3, &m.points[3 * u]);
+          }
+        }
+      }
+    }
+  }
+  if (countSelfIntersections(m, 1) != 0) {
+    m.points = original;
+  }
 }
 
 } // namespace detail
@@ -296,8 +296,13 @@ FiberHullResult computeFiberHull(
     res.activeVoxels = std::max(res.activeVoxels, vol.activeVoxels);
     range(0.55, 0.65);
     TriangleMesh m;
-    marchingTetrahedra(*vol.hullSdf, m, &prog);
-    prog.stage("marching tetrahedra");
+    bool fellBack = true;
+    if (p.extraction == FiberHullParams::Extraction::MarchingTetrahedra) {
+      marchingTetrahedra(*vol.hullSdf, m, &prog);
+    } else {
+      extractSurface(*vol.hullSdf, m, &prog, &fellBack);
+    }
+    prog.stage(fellBack ? "extract (marching tetrahedra)" : "extract (dual contouring)");
     vol.hullSdf.reset();
     if (m.numTriangles() == 0) {
       continue;

@@ -6,7 +6,10 @@
 // only on shared faces). Marching cubes' ambiguous faces cannot occur.
 #include "VdbHull.h"
 
+#include "MeshOps.h"
+
 #include <openvdb/tools/Interpolation.h>
+#include <openvdb/tools/VolumeToMesh.h>
 
 #include <array>
 #include <cmath>
@@ -183,6 +186,63 @@ void marchingTetrahedra(const openvdb::FloatGrid& sdf, TriangleMesh& mesh, Progr
       }
     }
   }
+}
+
+void extractSurface(const openvdb::FloatGrid& sdf, TriangleMesh& mesh, Progress* prog, bool* fellBack)
+{
+  if (fellBack) {
+    *fellBack = false;
+  }
+  std::vector<openvdb::Vec3s> pts;
+  std::vector<openvdb::Vec3I> tris;
+  std::vector<openvdb::Vec4I> quads;
+  openvdb::tools::volumeToMesh(sdf, pts, tris, quads, 0.0, 0.0, true);
+  if (prog) {
+    prog->report(0.5);
+  }
+  TriangleMesh m;
+  m.points.reserve(3 * pts.size());
+  for (const auto& p : pts) {
+    m.points.insert(m.points.end(), { p[0], p[1], p[2] });
+  }
+  // OpenVDB orients its polygons toward the inside (negative values): reversed here.
+  bool degenerate = false;
+  auto put = [&](uint32_t a, uint32_t b, uint32_t c) {
+    degenerate = degenerate || a == b || b == c || a == c;
+    m.triangles.insert(m.triangles.end(), { int64_t(a), int64_t(c), int64_t(b) });
+  };
+  for (const auto& t : tris) {
+    put(t[0], t[1], t[2]);
+  }
+  auto d2 = [&](uint32_t a, uint32_t b) {
+    const auto d = pts[a] - pts[b];
+    return d.lengthSqr();
+  };
+  for (const auto& q : quads) {
+    // the shorter diagonal
+    if (d2(q[0], q[2]) <= d2(q[1], q[3])) {
+      put(q[0], q[1], q[2]);
+      put(q[0], q[2], q[3]);
+    } else {
+      put(q[0], q[1], q[3]);
+      put(q[1], q[2], q[3]);
+    }
+  }
+  bool ok = !degenerate && m.numTriangles() > 0;
+  if (ok) {
+    const EdgeTopology topo = edgeTopology(m.triangles);
+    ok = topo.closedManifold() && topo.misorientedEdges == 0 && manifoldVertices(m.numPoints(), m.triangles) &&
+      countSelfIntersections(m, 1) == 0;
+  }
+  if (ok) {
+    mesh = std::move(m);
+    return;
+  }
+  if (fellBack) {
+    *fellBack = true;
+  }
+  mesh = TriangleMesh();
+  marchingTetrahedra(sdf, mesh, nullptr);
 }
 
 float sampleWorld(const openvdb::FloatGrid::ConstAccessor& acc, double invH, const float* p)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <numeric>
 #include <unordered_map>
 
@@ -319,6 +320,183 @@ bool orientConsistently(TriangleMesh& m)
     }
   }
   return ok;
+}
+
+} // namespace detail
+} // namespace be
+
+namespace be {
+namespace detail {
+
+bool manifoldVertices(size_t np, const std::vector<int64_t>& tris)
+{
+  // For each point, its opposite edges (next -> prev) must chain into one cycle.
+  std::vector<int64_t> start(np + 1, 0);
+  for (int64_t v : tris) {
+    ++start[size_t(v) + 1];
+  }
+  for (size_t i = 0; i < np; ++i) {
+    start[i + 1] += start[i];
+  }
+  std::vector<std::pair<int64_t, int64_t>> ring(tris.size());
+  std::vector<int64_t> fill(start.begin(), start.end() - 1);
+  for (size_t t = 0; t + 2 < tris.size(); t += 3) {
+    for (int k = 0; k < 3; ++k) {
+      ring[size_t(fill[size_t(tris[t + k])]++)] = { tris[t + (k + 1) % 3], tris[t + (k + 2) % 3] };
+    }
+  }
+  for (size_t v = 0; v < np; ++v) {
+    const int64_t b = start[v], e = start[v + 1];
+    if (b == e) {
+      continue;
+    }
+    std::sort(ring.begin() + b, ring.begin() + e);
+    int64_t cur = ring[size_t(b)].first, steps = 0;
+    const int64_t first = cur;
+    do {
+      auto it = std::lower_bound(ring.begin() + b, ring.begin() + e, std::make_pair(cur, std::numeric_limits<int64_t>::min()));
+      if (it == ring.begin() + e || it->first != cur) {
+        return false;
+      }
+      cur = it->second;
+      ++steps;
+    } while (cur != first && steps <= e - b);
+    if (cur != first || steps != e - b) {
+      return false;
+    }
+  }
+  return true;
+}
+
+namespace {
+
+using D3 = std::array<double, 3>;
+inline D3 sub3(const D3& a, const D3& b) { return { a[0] - b[0], a[1] - b[1], a[2] - b[2] }; }
+inline D3 cross3(const D3& a, const D3& b)
+{
+  return { a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0] };
+}
+inline double dot3(const D3& a, const D3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+bool separated(const D3 (&a)[3], const D3 (&b)[3])
+{
+  double scale = 0;
+  for (int i = 0; i < 3; ++i) {
+    scale = std::max({ scale, std::sqrt(dot3(sub3(a[i], a[(i + 1) % 3]), sub3(a[i], a[(i + 1) % 3]))),
+      std::sqrt(dot3(sub3(b[i], b[(i + 1) % 3]), sub3(b[i], b[(i + 1) % 3]))) });
+  }
+  const double tol = 1e-7 * std::max(1.0, scale);
+  const D3 ea[3] = { sub3(a[1], a[0]), sub3(a[2], a[1]), sub3(a[0], a[2]) };
+  const D3 eb[3] = { sub3(b[1], b[0]), sub3(b[2], b[1]), sub3(b[0], b[2]) };
+  const D3 na = cross3(ea[0], ea[1]), nb = cross3(eb[0], eb[1]);
+  D3 axes[17];
+  int n = 0;
+  axes[n++] = na;
+  axes[n++] = nb;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      axes[n++] = cross3(ea[i], eb[j]);
+    }
+    axes[n++] = cross3(na, ea[i]);
+    axes[n++] = cross3(nb, eb[i]);
+  }
+  for (int k = 0; k < n; ++k) {
+    const double l = std::sqrt(dot3(axes[k], axes[k]));
+    if (!(l > 1e-12 * scale * scale)) {
+      continue;
+    }
+    double amin = 1e300, amax = -1e300, bmin = 1e300, bmax = -1e300;
+    for (int i = 0; i < 3; ++i) {
+      const double x = dot3(axes[k], a[i]) / l, y = dot3(axes[k], b[i]) / l;
+      amin = std::min(amin, x);
+      amax = std::max(amax, x);
+      bmin = std::min(bmin, y);
+      bmax = std::max(bmax, y);
+    }
+    if (amax < bmin + tol || bmax < amin + tol) {
+      return true;
+    }
+  }
+  return false;
+}
+
+} // namespace
+
+size_t countSelfIntersections(const TriangleMesh& m, size_t stopAfter, std::vector<std::pair<int64_t, int64_t>>* pairs)
+{
+  const size_t nt = m.numTriangles();
+  if (nt < 2) {
+    return 0;
+  }
+  double mean = 0;
+  D3 lo{ 1e300, 1e300, 1e300 };
+  auto P = [&](int64_t i) { return D3{ m.points[3 * size_t(i)], m.points[3 * size_t(i) + 1], m.points[3 * size_t(i) + 2] }; };
+  for (size_t t = 0; t < nt; ++t) {
+    for (int k = 0; k < 3; ++k) {
+      const D3 a = P(m.triangles[3 * t + k]), b = P(m.triangles[3 * t + (k + 1) % 3]);
+      mean += std::sqrt(dot3(sub3(a, b), sub3(a, b)));
+      for (int c = 0; c < 3; ++c) {
+        lo[size_t(c)] = std::min(lo[size_t(c)], a[size_t(c)]);
+      }
+    }
+  }
+  const double cell = std::max(1e-9, 2.0 * mean / (3.0 * nt));
+  // (cell key, triangle) pairs sorted by key: every cell's triangles side by side.
+  std::vector<std::pair<uint64_t, uint32_t>> entries;
+  entries.reserve(nt * 2);
+  auto key = [](int64_t i, int64_t j, int64_t k) {
+    return (uint64_t(i & 0x1fffff) << 42) | (uint64_t(j & 0x1fffff) << 21) | uint64_t(k & 0x1fffff);
+  };
+  for (size_t t = 0; t < nt; ++t) {
+    int64_t c0[3], c1[3];
+    for (int c = 0; c < 3; ++c) {
+      double mn = 1e300, mx = -1e300;
+      for (int k = 0; k < 3; ++k) {
+        const double x = m.points[3 * size_t(m.triangles[3 * t + k]) + c];
+        mn = std::min(mn, x);
+        mx = std::max(mx, x);
+      }
+      c0[c] = int64_t(std::floor((mn - lo[size_t(c)]) / cell));
+      c1[c] = int64_t(std::floor((mx - lo[size_t(c)]) / cell));
+    }
+    for (int64_t i = c0[0]; i <= c1[0]; ++i)
+      for (int64_t j = c0[1]; j <= c1[1]; ++j)
+        for (int64_t k = c0[2]; k <= c1[2]; ++k)
+          entries.push_back({ key(i, j, k), uint32_t(t) });
+  }
+  std::sort(entries.begin(), entries.end());
+  size_t found = 0;
+  for (size_t b = 0; b < entries.size();) {
+    size_t e = b + 1;
+    while (e < entries.size() && entries[e].first == entries[b].first) {
+      ++e;
+    }
+    for (size_t x = b; x < e; ++x) {
+      const int64_t* ta = &m.triangles[3 * size_t(entries[x].second)];
+      const D3 A[3] = { P(ta[0]), P(ta[1]), P(ta[2]) };
+      for (size_t y = x + 1; y < e; ++y) {
+        const int64_t* tb = &m.triangles[3 * size_t(entries[y].second)];
+        bool share = false;
+        for (int i = 0; i < 3 && !share; ++i) {
+          share = ta[i] == tb[0] || ta[i] == tb[1] || ta[i] == tb[2];
+        }
+        if (share) {
+          continue;
+        }
+        const D3 B[3] = { P(tb[0]), P(tb[1]), P(tb[2]) };
+        if (!separated(A, B)) {
+          if (pairs) {
+            pairs->push_back({ int64_t(entries[x].second), int64_t(entries[y].second) });
+          }
+          if (++found >= stopAfter) {
+            return found;
+          }
+        }
+      }
+    }
+    b = e;
+  }
+  return found;
 }
 
 } // namespace detail

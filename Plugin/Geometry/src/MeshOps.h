@@ -47,6 +47,14 @@ EdgeTopology edgeTopology(const std::vector<int64_t>& triangles);
 /// oriented (non-manifold or non-orientable).
 bool orientConsistently(TriangleMesh& mesh);
 
+/// True when every point's triangles form a single fan (no two sheets pinched at a point).
+bool manifoldVertices(size_t numPoints, const std::vector<int64_t>& triangles);
+
+/// Pairs of triangles that share no point but intersect (separating-axis test, candidates from
+/// a hash grid over the triangles' boxes); stops counting at stopAfter.
+size_t countSelfIntersections(const TriangleMesh& mesh, size_t stopAfter = 1,
+  std::vector<std::pair<int64_t, int64_t>>* pairs = nullptr);
+
 /// Distance along the surface to the zero set of phi (one value per point, linear over each
 /// triangle): exact inside the triangles the zero set crosses, then fast marching with
 /// virtual-source triangle updates (edge updates where the unfolding fails). Points that no

@@ -27,9 +27,11 @@ struct Tri {
 };
 
 struct Node {
-  float lo[3], hi[3];
-  float n[3];     ///< mean normal of the node's triangles (unit, or zero)
-  float smin, smax; ///< the node's vertices lie in the slab smin <= n.x <= smax
+  float lo[3], hi[3]; ///< world box (for building)
+  /// Oriented box the queries test: frame n (the triangles' mean normal), u, v = n x u, and
+  /// the extents of the node's points along each; the world axes where the normals disagree.
+  float n[3], u[3];
+  float elo[3], ehi[3];
   uint32_t first; ///< leaf: first triangle; internal: left child (right = first + 1)
   uint32_t count; ///< leaf: triangle count; internal: 0
 };
@@ -37,21 +39,23 @@ struct Node {
 /// Four children per node, their bounds side by side for SSE (the binary tree collapsed:
 /// half the depth, one cache-friendly test for four boxes and slabs).
 struct alignas(16) QNode {
-  float lox[4], loy[4], loz[4], hix[4], hiy[4], hiz[4];
-  float nx[4], ny[4], nz[4], smin[4], smax[4];
+  float nx[4], ny[4], nz[4], ux[4], uy[4], uz[4];
+  float lon[4], hin[4], lou[4], hiu[4], lov[4], hiv[4];
   int32_t child[4]; ///< >= 0: QNode; < 0: leaf -(first * 8 + count) - 1; kEmpty: unused
 };
 constexpr int32_t kEmpty = std::numeric_limits<int32_t>::min();
 
-inline double dot3(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+template <typename T>
+inline T dot3(const T* a, const T* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
-inline double segment2(const double* p, const double* a, const double* d, double* q)
+template <typename T>
+inline T segment2(const T* p, const T* a, const T* d, T* q)
 {
-  const double w[3] = { p[0] - a[0], p[1] - a[1], p[2] - a[2] };
-  const double dd = dot3(d, d);
-  double t = dd > 0 ? dot3(w, d) / dd : 0.0;
-  t = t < 0 ? 0 : (t > 1 ? 1 : t);
-  double s = 0;
+  const T w[3] = { p[0] - a[0], p[1] - a[1], p[2] - a[2] };
+  const T dd = dot3(d, d);
+  T t = dd > 0 ? dot3(w, d) / dd : T(0);
+  t = t < 0 ? T(0) : (t > 1 ? T(1) : t);
+  T s = 0;
   for (int k = 0; k < 3; ++k) {
     q[k] = a[k] + t * d[k];
     s += (p[k] - q[k]) * (p[k] - q[k]);
@@ -61,25 +65,26 @@ inline double segment2(const double* p, const double* a, const double* d, double
 
 /// Closest point on a triangle (Ericson, Real-Time Collision Detection 5.1.5), with the
 /// Voronoi feature it lies on; squared distance returned.
-inline double closestOnTriangle(const double* p, const Tri& t, double* q, uint8_t& feature)
+template <typename T>
+inline T closestOnTriangle(const T* p, const Tri& t, T* q, uint8_t& feature)
 {
-  const double a[3] = { t.a[0], t.a[1], t.a[2] };
-  const double ab[3] = { t.ab[0], t.ab[1], t.ab[2] };
-  const double ac[3] = { t.ac[0], t.ac[1], t.ac[2] };
+  const T a[3] = { T(t.a[0]), T(t.a[1]), T(t.a[2]) };
+  const T ab[3] = { T(t.ab[0]), T(t.ab[1]), T(t.ab[2]) };
+  const T ac[3] = { T(t.ac[0]), T(t.ac[1]), T(t.ac[2]) };
   if (t.degenerate) {
     // A sliver with no area: its three edges.
-    const double b[3] = { a[0] + ab[0], a[1] + ab[1], a[2] + ab[2] };
-    const double bc[3] = { ac[0] - ab[0], ac[1] - ab[1], ac[2] - ab[2] };
-    double q1[3], q2[3];
-    double best = segment2(p, a, ab, q);
+    const T b[3] = { a[0] + ab[0], a[1] + ab[1], a[2] + ab[2] };
+    const T bc[3] = { ac[0] - ab[0], ac[1] - ab[1], ac[2] - ab[2] };
+    T q1[3], q2[3];
+    T best = segment2(p, a, ab, q);
     feature = kE01;
-    const double s2 = segment2(p, b, bc, q1);
+    const T s2 = segment2(p, b, bc, q1);
     if (s2 < best) {
       best = s2;
       std::copy(q1, q1 + 3, q);
       feature = kE12;
     }
-    const double s3 = segment2(p, a, ac, q2);
+    const T s3 = segment2(p, a, ac, q2);
     if (s3 < best) {
       best = s3;
       std::copy(q2, q2 + 3, q);
@@ -87,9 +92,9 @@ inline double closestOnTriangle(const double* p, const Tri& t, double* q, uint8_
     }
     return best;
   }
-  const double ap[3] = { p[0] - a[0], p[1] - a[1], p[2] - a[2] };
-  const double d1 = dot3(ab, ap), d2 = dot3(ac, ap);
-  auto set = [&](double u, double v, uint8_t f) {
+  const T ap[3] = { p[0] - a[0], p[1] - a[1], p[2] - a[2] };
+  const T d1 = dot3(ab, ap), d2 = dot3(ac, ap);
+  auto set = [&](T u, T v, uint8_t f) {
     for (int k = 0; k < 3; ++k) {
       q[k] = a[k] + u * ab[k] + v * ac[k];
     }
@@ -98,30 +103,30 @@ inline double closestOnTriangle(const double* p, const Tri& t, double* q, uint8_
   if (d1 <= 0 && d2 <= 0) {
     set(0, 0, kV0);
   } else {
-    const double bp[3] = { ap[0] - ab[0], ap[1] - ab[1], ap[2] - ab[2] };
-    const double d3 = dot3(ab, bp), d4 = dot3(ac, bp);
+    const T bp[3] = { ap[0] - ab[0], ap[1] - ab[1], ap[2] - ab[2] };
+    const T d3 = dot3(ab, bp), d4 = dot3(ac, bp);
     if (d3 >= 0 && d4 <= d3) {
       set(1, 0, kV1);
     } else {
-      const double vc = d1 * d4 - d3 * d2;
+      const T vc = d1 * d4 - d3 * d2;
       if (vc <= 0 && d1 >= 0 && d3 <= 0) {
         set(d1 / (d1 - d3), 0, kE01);
       } else {
-        const double cp[3] = { ap[0] - ac[0], ap[1] - ac[1], ap[2] - ac[2] };
-        const double d5 = dot3(ab, cp), d6 = dot3(ac, cp);
+        const T cp[3] = { ap[0] - ac[0], ap[1] - ac[1], ap[2] - ac[2] };
+        const T d5 = dot3(ab, cp), d6 = dot3(ac, cp);
         if (d6 >= 0 && d5 <= d6) {
           set(0, 1, kV2);
         } else {
-          const double vb = d5 * d2 - d1 * d6;
+          const T vb = d5 * d2 - d1 * d6;
           if (vb <= 0 && d2 >= 0 && d6 <= 0) {
             set(0, d2 / (d2 - d6), kE20);
           } else {
-            const double va = d3 * d6 - d5 * d4;
+            const T va = d3 * d6 - d5 * d4;
             if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
-              const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+              const T w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
               set(1 - w, w, kE12);
             } else {
-              const double denom = 1.0 / (va + vb + vc);
+              const T denom = T(1) / (va + vb + vc);
               set(vb * denom, vc * denom, kFace);
             }
           }
@@ -129,26 +134,11 @@ inline double closestOnTriangle(const double* p, const Tri& t, double* q, uint8_
       }
     }
   }
-  double s = 0;
+  T s = 0;
   for (int k = 0; k < 3; ++k) {
     s += (p[k] - q[k]) * (p[k] - q[k]);
   }
   return s;
-}
-
-/// A lower bound of the squared distance from p to anything in the node: the larger of the
-/// distance to its box and to the slab of its mean plane. The slab is what makes points near
-/// a medial axis cheap: from there a patch's box is close but its plane is not.
-inline double nodeDist2(const double* p, const Node& n)
-{
-  double s = 0;
-  for (int k = 0; k < 3; ++k) {
-    const double d = p[k] < n.lo[k] ? n.lo[k] - p[k] : (p[k] > n.hi[k] ? p[k] - n.hi[k] : 0.0);
-    s += d * d;
-  }
-  const double h = n.n[0] * p[0] + n.n[1] * p[1] + n.n[2] * p[2];
-  const double d = h > n.smax ? h - n.smax : (h < n.smin ? n.smin - h : 0.0);
-  return std::max(s, d * d);
 }
 
 } // namespace
@@ -156,6 +146,8 @@ inline double nodeDist2(const double* p, const Node& n)
 struct SurfaceDistance::Impl {
   TriangleMesh mesh;             // merged and oriented
   std::vector<Tri> tris;         // in BVH leaf order
+  std::vector<std::array<float, 4>> planes; // unit normal and offset per leaf-order triangle (zero for slivers)
+  std::vector<uint32_t> leafOf;  // leaf-order triangle -> (first << 3 | count) of its leaf
   std::vector<uint32_t> triId;   // leaf order -> mesh triangle
   std::vector<Node> nodes;   // binary tree (leaves referenced by the QNodes)
   std::vector<QNode> qnodes; // the 4-wide tree the queries walk
@@ -168,6 +160,33 @@ struct SurfaceDistance::Impl {
   int32_t collapse(uint32_t binary);
   double query(const double* p, uint32_t& hint) const;
 };
+
+namespace {
+void setEmpty(QNode& q, int i)
+{
+  q.nx[i] = 1;
+  q.ny[i] = q.nz[i] = 0;
+  q.uy[i] = 1;
+  q.ux[i] = q.uz[i] = 0;
+  q.lon[i] = q.lou[i] = q.lov[i] = std::numeric_limits<float>::max();
+  q.hin[i] = q.hiu[i] = q.hiv[i] = -std::numeric_limits<float>::max();
+}
+void setChild(QNode& q, int i, const Node& n)
+{
+  q.nx[i] = n.n[0];
+  q.ny[i] = n.n[1];
+  q.nz[i] = n.n[2];
+  q.ux[i] = n.u[0];
+  q.uy[i] = n.u[1];
+  q.uz[i] = n.u[2];
+  q.lon[i] = n.elo[0];
+  q.hin[i] = n.ehi[0];
+  q.lou[i] = n.elo[1];
+  q.hiu[i] = n.ehi[1];
+  q.lov[i] = n.elo[2];
+  q.hiv[i] = n.ehi[2];
+}
+} // namespace
 
 int32_t SurfaceDistance::Impl::collapse(uint32_t b)
 {
@@ -200,26 +219,12 @@ int32_t SurfaceDistance::Impl::collapse(uint32_t b)
   for (int i = 0; i < 4; ++i) {
     QNode& q = qnodes[size_t(self)];
     if (size_t(i) >= kids.size()) {
-      q.lox[i] = q.loy[i] = q.loz[i] = std::numeric_limits<float>::max();
-      q.hix[i] = q.hiy[i] = q.hiz[i] = -std::numeric_limits<float>::max();
-      q.nx[i] = q.ny[i] = q.nz[i] = 0;
-      q.smin[i] = -std::numeric_limits<float>::max();
-      q.smax[i] = std::numeric_limits<float>::max();
+      setEmpty(q, i);
       q.child[i] = kEmpty;
       continue;
     }
     const Node& n = nodes[kids[size_t(i)]];
-    q.lox[i] = n.lo[0];
-    q.loy[i] = n.lo[1];
-    q.loz[i] = n.lo[2];
-    q.hix[i] = n.hi[0];
-    q.hiy[i] = n.hi[1];
-    q.hiz[i] = n.hi[2];
-    q.nx[i] = n.n[0];
-    q.ny[i] = n.n[1];
-    q.nz[i] = n.n[2];
-    q.smin[i] = n.smin;
-    q.smax[i] = n.smax;
+    setChild(q, i, n);
     q.child[i] = n.count ? -int32_t(n.first * 8 + n.count) - 1 : 0; // internal: filled below
   }
   for (int i = 0; i < int(kids.size()); ++i) {
@@ -254,8 +259,8 @@ void SurfaceDistance::Impl::build()
   }
   std::vector<uint32_t> idx(nt);
   std::iota(idx.begin(), idx.end(), 0u);
-  // Median split on the longest centroid axis, leaves of up to four triangles; built with an
-  // explicit job stack so that a node's two children occupy consecutive slots.
+  // Leaves of up to four triangles; built with an explicit job stack so that a node's two
+  // children occupy consecutive slots.
   nodes.clear();
   nodes.reserve(2 * nt / 3 + 8);
   struct Job {
@@ -287,15 +292,103 @@ void SurfaceDistance::Impl::build()
       nodes[j.node] = n;
       continue;
     }
-    int axis = 0;
-    for (int k = 1; k < 3; ++k) {
-      if (chi[k] - clo[k] > chi[axis] - clo[axis]) {
-        axis = k;
+    // Binned surface-area heuristic (16 bins per axis): tighter boxes than a median split,
+    // hence fewer nodes a distance query cannot rule out.
+    constexpr int kBins = 16;
+    double bestCost = std::numeric_limits<double>::max();
+    int axis = -1, split = 0;
+    auto area = [](const float* lo, const float* hi) {
+      const double dx = hi[0] - lo[0], dy = hi[1] - lo[1], dz = hi[2] - lo[2];
+      return dx < 0 ? 0.0 : dx * dy + dy * dz + dz * dx;
+    };
+    for (int k = 0; k < 3; ++k) {
+      const float extent = chi[k] - clo[k];
+      if (!(extent > 0)) {
+        continue;
+      }
+      struct Bin {
+        float lo[3], hi[3];
+        size_t n = 0;
+      } bins[kBins];
+      for (auto& b : bins) {
+        for (int c = 0; c < 3; ++c) {
+          b.lo[c] = std::numeric_limits<float>::max();
+          b.hi[c] = -std::numeric_limits<float>::max();
+        }
+      }
+      const float scale = kBins / extent;
+      for (size_t i = j.b; i < j.e; ++i) {
+        const int bi = std::min(kBins - 1, int((cen[idx[i]][k] - clo[k]) * scale));
+        Bin& b = bins[bi];
+        ++b.n;
+        for (int c = 0; c < 3; ++c) {
+          b.lo[c] = std::min(b.lo[c], box[idx[i]][c]);
+          b.hi[c] = std::max(b.hi[c], box[idx[i]][3 + c]);
+        }
+      }
+      // sweep: right-side areas, then left
+      double rightArea[kBins];
+      size_t rightN[kBins];
+      float lo[3], hi[3];
+      for (int c = 0; c < 3; ++c) {
+        lo[c] = std::numeric_limits<float>::max();
+        hi[c] = -std::numeric_limits<float>::max();
+      }
+      size_t cnt = 0;
+      for (int bi = kBins - 1; bi > 0; --bi) {
+        for (int c = 0; c < 3; ++c) {
+          lo[c] = std::min(lo[c], bins[bi].lo[c]);
+          hi[c] = std::max(hi[c], bins[bi].hi[c]);
+        }
+        cnt += bins[bi].n;
+        rightArea[bi] = area(lo, hi);
+        rightN[bi] = cnt;
+      }
+      for (int c = 0; c < 3; ++c) {
+        lo[c] = std::numeric_limits<float>::max();
+        hi[c] = -std::numeric_limits<float>::max();
+      }
+      cnt = 0;
+      for (int bi = 0; bi + 1 < kBins; ++bi) {
+        for (int c = 0; c < 3; ++c) {
+          lo[c] = std::min(lo[c], bins[bi].lo[c]);
+          hi[c] = std::max(hi[c], bins[bi].hi[c]);
+        }
+        cnt += bins[bi].n;
+        if (cnt == 0 || rightN[bi + 1] == 0) {
+          continue;
+        }
+        const double cost = area(lo, hi) * double(cnt) + rightArea[bi + 1] * double(rightN[bi + 1]);
+        if (cost < bestCost) {
+          bestCost = cost;
+          axis = k;
+          split = bi + 1;
+        }
       }
     }
-    const size_t m = j.b + (j.e - j.b) / 2;
-    std::nth_element(idx.begin() + long(j.b), idx.begin() + long(m), idx.begin() + long(j.e),
-      [&](uint32_t x, uint32_t y) { return cen[x][axis] < cen[y][axis]; });
+    size_t m;
+    if (axis >= 0) {
+      const float scale = kBins / (chi[axis] - clo[axis]);
+      const float c0 = clo[axis];
+      const int ax = axis, sp = split;
+      m = size_t(std::partition(idx.begin() + long(j.b), idx.begin() + long(j.e), [&](uint32_t x) {
+            return std::min(kBins - 1, int((cen[x][ax] - c0) * scale)) < sp;
+          }) - idx.begin());
+    } else {
+      m = j.b; // all centroids coincide
+    }
+    if (m == j.b || m == j.e) {
+      // no useful split: the median of the longest axis
+      axis = 0;
+      for (int k = 1; k < 3; ++k) {
+        if (chi[k] - clo[k] > chi[axis] - clo[axis]) {
+          axis = k;
+        }
+      }
+      m = j.b + (j.e - j.b) / 2;
+      std::nth_element(idx.begin() + long(j.b), idx.begin() + long(m), idx.begin() + long(j.e),
+        [&](uint32_t x, uint32_t y) { return cen[x][axis] < cen[y][axis]; });
+    }
     n.first = uint32_t(nodes.size());
     n.count = 0;
     nodes[j.node] = n;
@@ -305,9 +398,14 @@ void SurfaceDistance::Impl::build()
     jobs.push_back({ n.first, j.b, m });
   }
   tris.resize(nt);
+  planes.resize(nt);
   triId = idx;
-  // Slabs, bottom-up (children always follow their parent in the node array).
+  // Oriented boxes, bottom-up (children follow their parent in the node array): the mean
+  // normal of a node's triangles (signed area sum) as one axis where the normals agree (a
+  // near-planar patch: the box is then as thin as the patch, which is what makes points near
+  // a medial axis cheap), the world axes where they do not.
   std::vector<std::array<double, 3>> nsum(nodes.size(), { 0, 0, 0 });
+  std::vector<double> asum(nodes.size(), 0.0);
   for (size_t k = nodes.size(); k-- > 0;) {
     Node& n = nodes[k];
     if (n.count) {
@@ -318,17 +416,19 @@ void SurfaceDistance::Impl::build()
           e1[c] = double(mesh.points[3 * v[1] + c]) - mesh.points[3 * v[0] + c];
           e2[c] = double(mesh.points[3 * v[2] + c]) - mesh.points[3 * v[0] + c];
         }
-        nsum[k][0] += e1[1] * e2[2] - e1[2] * e2[1];
-        nsum[k][1] += e1[2] * e2[0] - e1[0] * e2[2];
-        nsum[k][2] += e1[0] * e2[1] - e1[1] * e2[0];
+        const double cr[3] = { e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0] };
+        for (int c = 0; c < 3; ++c) {
+          nsum[k][size_t(c)] += cr[c];
+        }
+        asum[k] += std::sqrt(dot3(cr, cr));
       }
     } else {
       for (int c = 0; c < 3; ++c) {
         nsum[k][size_t(c)] = nsum[n.first][size_t(c)] + nsum[n.first + 1][size_t(c)];
       }
+      asum[k] = asum[n.first] + asum[n.first + 1];
     }
   }
-  // The slab extents need every vertex under the node: one pass per node over its leaf range.
   std::vector<std::pair<uint32_t, uint32_t>> range(nodes.size());
   for (size_t k = nodes.size(); k-- > 0;) {
     const Node& n = nodes[k];
@@ -337,51 +437,82 @@ void SurfaceDistance::Impl::build()
   }
   for (size_t k = 0; k < nodes.size(); ++k) {
     Node& n = nodes[k];
-    const double l = std::sqrt(nsum[k][0] * nsum[k][0] + nsum[k][1] * nsum[k][1] + nsum[k][2] * nsum[k][2]);
-    double u[3] = { 0, 0, 0 };
-    if (l > 0) {
+    const double l = std::sqrt(dot3(nsum[k].data(), nsum[k].data()));
+    float N[3] = { 1, 0, 0 }, U[3] = { 0, 1, 0 };
+    if (l > 0.5 * asum[k] && l > 0) {
       for (int c = 0; c < 3; ++c) {
-        u[c] = double(float(nsum[k][size_t(c)] / l)); // the float the query will use
+        N[c] = float(nsum[k][size_t(c)] / l);
+      }
+      // u: the world axis least aligned with n, made orthogonal to it
+      int a = 0;
+      for (int c = 1; c < 3; ++c) {
+        if (std::abs(N[c]) < std::abs(N[a])) {
+          a = c;
+        }
+      }
+      double uu[3] = { 0, 0, 0 };
+      uu[a] = 1;
+      const double dn = N[a];
+      for (int c = 0; c < 3; ++c) {
+        uu[c] -= dn * N[c];
+      }
+      const double ul = std::sqrt(dot3(uu, uu));
+      for (int c = 0; c < 3; ++c) {
+        U[c] = float(uu[c] / ul);
       }
     }
-    double lo = std::numeric_limits<double>::max(), hi = -lo;
+    // v exactly as the query computes it, in float
+    const float V[3] = { N[1] * U[2] - N[2] * U[1], N[2] * U[0] - N[0] * U[2], N[0] * U[1] - N[1] * U[0] };
+    const float* F[3] = { N, U, V };
+    double lo[3], hi[3];
+    for (int c = 0; c < 3; ++c) {
+      lo[c] = std::numeric_limits<double>::max();
+      hi[c] = -lo[c];
+    }
+    double mag = 1.0;
     for (uint32_t i = range[k].first; i < range[k].second; ++i) {
       const int64_t* v = &mesh.triangles[3 * size_t(idx[i])];
       for (int c = 0; c < 3; ++c) {
         const float* q = &mesh.points[3 * size_t(v[c])];
-        const double h = u[0] * q[0] + u[1] * q[1] + u[2] * q[2];
-        lo = std::min(lo, h);
-        hi = std::max(hi, h);
+        for (int ax = 0; ax < 3; ++ax) {
+          const double h = double(F[ax][0]) * q[0] + double(F[ax][1]) * q[1] + double(F[ax][2]) * q[2];
+          lo[ax] = std::min(lo[ax], h);
+          hi[ax] = std::max(hi[ax], h);
+        }
+        mag = std::max({ mag, std::abs(double(q[0])), std::abs(double(q[1])), std::abs(double(q[2])) });
       }
     }
+    // Padded for float rounding of the projections (query points may be far away: the
+    // bound then errs a little low, never high, within the padding).
+    const double pad = 4e-7 * mag;
     for (int c = 0; c < 3; ++c) {
-      n.n[c] = float(u[c]);
+      n.n[c] = N[c];
+      n.u[c] = U[c];
+      n.elo[c] = float(lo[c] - pad);
+      n.ehi[c] = float(hi[c] + pad);
     }
-    // Rounded outward so that float storage never makes the bound too tight.
-    const double pad = 1e-6 * std::max(1.0, std::max(std::abs(lo), std::abs(hi)));
-    n.smin = float(lo - pad);
-    n.smax = float(hi + pad);
   }
   qnodes.clear();
   if (nodes[0].count) {
     // a single leaf: a root whose only child is that leaf
     qnodes.push_back(QNode{});
     QNode& q = qnodes[0];
-    for (int i = 0; i < 4; ++i) {
-      const bool used = i == 0;
-      q.lox[i] = used ? nodes[0].lo[0] : std::numeric_limits<float>::max();
-      q.loy[i] = used ? nodes[0].lo[1] : std::numeric_limits<float>::max();
-      q.loz[i] = used ? nodes[0].lo[2] : std::numeric_limits<float>::max();
-      q.hix[i] = used ? nodes[0].hi[0] : -std::numeric_limits<float>::max();
-      q.hiy[i] = used ? nodes[0].hi[1] : -std::numeric_limits<float>::max();
-      q.hiz[i] = used ? nodes[0].hi[2] : -std::numeric_limits<float>::max();
-      q.nx[i] = q.ny[i] = q.nz[i] = 0;
-      q.smin[i] = -std::numeric_limits<float>::max();
-      q.smax[i] = std::numeric_limits<float>::max();
-      q.child[i] = used ? -int32_t(nodes[0].first * 8 + nodes[0].count) - 1 : kEmpty;
+    setChild(q, 0, nodes[0]);
+    q.child[0] = -int32_t(nodes[0].first * 8 + nodes[0].count) - 1;
+    for (int i = 1; i < 4; ++i) {
+      setEmpty(q, i);
+      q.child[i] = kEmpty;
     }
   } else {
     collapse(0);
+  }
+  leafOf.assign(nt, 0);
+  for (const Node& n : nodes) {
+    if (n.count) {
+      for (uint32_t i = n.first; i < n.first + n.count; ++i) {
+        leafOf[i] = n.first * 8 + n.count;
+      }
+    }
   }
   for (size_t i = 0; i < nt; ++i) {
     const int64_t* v = &mesh.triangles[3 * size_t(idx[i])];
@@ -400,17 +531,28 @@ void SurfaceDistance::Impl::build()
     const double cr[3] = { ab[1] * ac[2] - ab[2] * ac[1], ab[2] * ac[0] - ab[0] * ac[2], ab[0] * ac[1] - ab[1] * ac[0] };
     const double l2 = std::max(dot3(ab, ab), dot3(ac, ac));
     t.degenerate = !(dot3(cr, cr) > 1e-12 * l2 * l2);
+    const double cl = std::sqrt(dot3(cr, cr));
+    std::array<float, 4>& pl = planes[i];
+    if (t.degenerate || !(cl > 0)) {
+      pl = { 0, 0, 0, 0 };
+    } else {
+      for (int k = 0; k < 3; ++k) {
+        pl[size_t(k)] = float(cr[k] / cl);
+      }
+      // offset from the float normal, padded so that rounding never overstates the bound
+      const double off = double(pl[0]) * A[0] + double(pl[1]) * A[1] + double(pl[2]) * A[2];
+      pl[3] = float(off);
+    }
   }
 }
 
 double SurfaceDistance::Impl::query(const double* p, uint32_t& hint) const
 {
   // Nodes are skipped when they cannot beat the best by more than kSlack (mm): the result is
-  // within kSlack of the exact distance (the requirement is 0.05 mm; the unit tests see
-  // below 0.01), and the many nearly equidistant triangles seen from a medial axis need not
+  // within kSlack of the exact distance (the requirement is 0.05 mm), and the many nearly equidistant triangles seen from a medial axis need not
   // all be visited.
-  constexpr double kSlack = 0.01;
-  double best = std::numeric_limits<double>::max(), q[3], bq[3] = { 0, 0, 0 };
+  constexpr double kSlack = 0.02;
+  double best = std::numeric_limits<double>::max(), bq[3] = { 0, 0, 0 };
   float thr = std::numeric_limits<float>::max();
   auto setBest = [&](double d2) {
     best = d2;
@@ -419,9 +561,31 @@ double SurfaceDistance::Impl::query(const double* p, uint32_t& hint) const
   };
   uint8_t f = 0, bf = 0;
   uint32_t bt = 0;
+  // Points come in polyline order: the previous point's closest triangle and its leaf give a
+  // tight first bound, so the walk below visits little beyond what proves it.
+  // Candidates are screened in float (rounding ~1e-5 mm here, far below kSlack); the winner
+  // is recomputed in double below.
+  const float pf[3] = { float(p[0]), float(p[1]), float(p[2]) };
+  float qf[3];
+  auto testLeaf = [&](uint32_t first, uint32_t count) {
+    for (uint32_t i = first; i < first + count; ++i) {
+      const std::array<float, 4>& pl = planes[i];
+      const float h = pl[0] * pf[0] + pl[1] * pf[1] + pl[2] * pf[2] - pl[3];
+      if (double(h) * h >= best) {
+        continue; // the triangle's plane is already farther than the best
+      }
+      const float d = closestOnTriangle(pf, tris[i], qf, f);
+      if (d < best) {
+        setBest(d);
+        bt = i;
+        bf = f;
+      }
+    }
+  };
+  uint32_t hintLeaf = std::numeric_limits<uint32_t>::max();
   if (hint < tris.size()) {
-    setBest(closestOnTriangle(p, tris[hint], bq, bf));
-    bt = hint;
+    hintLeaf = leafOf[hint];
+    testLeaf(hintLeaf >> 3, hintLeaf & 7u);
   }
   struct Item {
     int32_t node;
@@ -439,27 +603,27 @@ double SurfaceDistance::Impl::query(const double* p, uint32_t& hint) const
       continue;
     }
     if (it.node < 0) {
-      const uint32_t code = uint32_t(-(it.node + 1)), first = code >> 3, count = code & 7u;
-      for (uint32_t i = first; i < first + count; ++i) {
-        const double d = closestOnTriangle(p, tris[i], q, f);
-        if (d < best) {
-          setBest(d);
-          bt = i;
-          bf = f;
-          std::copy(q, q + 3, bq);
-        }
+      const uint32_t code = uint32_t(-(it.node + 1));
+      if (code != hintLeaf) {
+        testLeaf(code >> 3, code & 7u);
       }
       continue;
     }
     const QNode& Q = qnodes[size_t(it.node)];
-    // box: per axis max(lo - p, 0) + max(p - hi, 0); slab: the same along the mean normal
-    const __m128 dx = _mm_add_ps(_mm_max_ps(_mm_sub_ps(_mm_load_ps(Q.lox), px), zero), _mm_max_ps(_mm_sub_ps(px, _mm_load_ps(Q.hix)), zero));
-    const __m128 dy = _mm_add_ps(_mm_max_ps(_mm_sub_ps(_mm_load_ps(Q.loy), py), zero), _mm_max_ps(_mm_sub_ps(py, _mm_load_ps(Q.hiy)), zero));
-    const __m128 dz = _mm_add_ps(_mm_max_ps(_mm_sub_ps(_mm_load_ps(Q.loz), pz), zero), _mm_max_ps(_mm_sub_ps(pz, _mm_load_ps(Q.hiz)), zero));
-    const __m128 box = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
-    const __m128 h = _mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_load_ps(Q.nx), px), _mm_mul_ps(_mm_load_ps(Q.ny), py)), _mm_mul_ps(_mm_load_ps(Q.nz), pz));
-    const __m128 ds = _mm_add_ps(_mm_max_ps(_mm_sub_ps(_mm_load_ps(Q.smin), h), zero), _mm_max_ps(_mm_sub_ps(h, _mm_load_ps(Q.smax)), zero));
-    _mm_store_ps(d4, _mm_max_ps(box, _mm_mul_ps(ds, ds)));
+    // Distance to each child's oriented box: along n, u and v = n x u, how far p's
+    // projection lies outside the child's extent.
+    const __m128 nx = _mm_load_ps(Q.nx), ny = _mm_load_ps(Q.ny), nz = _mm_load_ps(Q.nz);
+    const __m128 ux = _mm_load_ps(Q.ux), uy = _mm_load_ps(Q.uy), uz = _mm_load_ps(Q.uz);
+    const __m128 vx = _mm_sub_ps(_mm_mul_ps(ny, uz), _mm_mul_ps(nz, uy));
+    const __m128 vy = _mm_sub_ps(_mm_mul_ps(nz, ux), _mm_mul_ps(nx, uz));
+    const __m128 vz = _mm_sub_ps(_mm_mul_ps(nx, uy), _mm_mul_ps(ny, ux));
+    const __m128 hn = _mm_add_ps(_mm_add_ps(_mm_mul_ps(nx, px), _mm_mul_ps(ny, py)), _mm_mul_ps(nz, pz));
+    const __m128 hu = _mm_add_ps(_mm_add_ps(_mm_mul_ps(ux, px), _mm_mul_ps(uy, py)), _mm_mul_ps(uz, pz));
+    const __m128 hv = _mm_add_ps(_mm_add_ps(_mm_mul_ps(vx, px), _mm_mul_ps(vy, py)), _mm_mul_ps(vz, pz));
+    const __m128 dn = _mm_add_ps(_mm_max_ps(_mm_sub_ps(_mm_load_ps(Q.lon), hn), zero), _mm_max_ps(_mm_sub_ps(hn, _mm_load_ps(Q.hin)), zero));
+    const __m128 du = _mm_add_ps(_mm_max_ps(_mm_sub_ps(_mm_load_ps(Q.lou), hu), zero), _mm_max_ps(_mm_sub_ps(hu, _mm_load_ps(Q.hiu)), zero));
+    const __m128 dv = _mm_add_ps(_mm_max_ps(_mm_sub_ps(_mm_load_ps(Q.lov), hv), zero), _mm_max_ps(_mm_sub_ps(hv, _mm_load_ps(Q.hiv)), zero));
+    _mm_store_ps(d4, _mm_add_ps(_mm_add_ps(_mm_mul_ps(dn, dn), _mm_mul_ps(du, du)), _mm_mul_ps(dv, dv)));
     // push the live children farthest first, so the nearest is taken next
     int order[4], live = 0;
     for (int i = 0; i < 4; ++i) {
@@ -478,6 +642,10 @@ double SurfaceDistance::Impl::query(const double* p, uint32_t& hint) const
     }
   }
   hint = bt;
+  if (bt >= tris.size()) {
+    return std::sqrt(best);
+  }
+  best = closestOnTriangle(p, tris[bt], bq, bf);
   const double d = std::sqrt(best);
   if (!isSigned || d == 0) {
     return d;

@@ -41,6 +41,13 @@ FiberVolume rasterizeFibers(const FiberView& fibers, const std::vector<int64_t>&
 /// point, which keeps triangles non-degenerate.
 void marchingTetrahedra(const openvdb::FloatGrid& sdf, TriangleMesh& mesh, Progress* prog = nullptr);
 
+/// The zero level set of sdf as a closed, manifold, outward-oriented triangle surface: OpenVDB's
+/// dual mesher (volumeToMesh; about a third of the triangles of marching tetrahedra), checked
+/// for closed manifold edges and points and for self-intersections, with marching
+/// tetrahedra as the fallback that holds these properties by construction.
+/// Sets *fellBack when the fallback was used.
+void extractSurface(const openvdb::FloatGrid& sdf, TriangleMesh& mesh, Progress* prog = nullptr, bool* fellBack = nullptr);
+
 /// Trilinear sample of a level set at a world position (mm).
 float sampleWorld(const openvdb::FloatGrid::ConstAccessor& acc, double invH, const float* p);
 

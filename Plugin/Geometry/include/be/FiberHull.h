@@ -1,6 +1,9 @@
-// Fiber hull (paper §3.3, after Merhof et al. 2009): volume rasterization of the fibers, volume
-// filtering (closing, dilation), surface extraction and surface smoothing that may not enter the
-// rasterized fiber volume. Sparse OpenVDB grids throughout.
+// Fiber hull (paper §3.3, after Merhof et al. 2009): volume rasterization of the fibers (exact
+// distance to the polylines in a sparse band), volume filtering (closing and dilation as
+// offsets of signed distances, OpenVDB fast sweeping), surface extraction (OpenVDB's dual
+// mesher, verified closed, manifold and free of self-intersections, with marching tetrahedra,
+// which guarantee all three, as the fallback) and surface smoothing (Taubin or Laplacian) that
+// may not enter the rasterized fiber volume. Sparse OpenVDB grids throughout.
 #pragma once
 #include "be/GeometryTypes.h"
 
@@ -31,6 +34,10 @@ struct FiberHullParams {
   bool keepOutsideFibers = true;
   /// Surfaces of voids inside the hull are dropped, so every hull is a solid.
   bool fillCavities = true;
+  enum class Extraction { Automatic = 0, MarchingTetrahedra = 1 };
+  /// Automatic: OpenVDB's dual mesher when its surface passes the checks, else marching
+  /// tetrahedra; MarchingTetrahedra: always (about three times the triangles).
+  Extraction extraction = Extraction::Automatic;
 };
 
 struct FiberHullResult {

@@ -1,8 +1,10 @@
-// Exact distance from points to a triangle surface: a bounding-volume hierarchy over the
-// triangles, the exact point-triangle closest point, and the sign from the angle-weighted
-// pseudonormal of the closest feature (Baerentzen & Aanaes 2005), which is correct for any
-// closed, consistently oriented surface. No grid is involved, so distances far from the
-// surface are as exact as near it.
+// Distance from points to a triangle surface: a 4-wide bounding-volume hierarchy over the
+// triangles (oriented boxes along each patch's mean normal), exact point-triangle closest
+// points, and the sign from the angle-weighted pseudonormal of the closest feature (Baerentzen
+// & Aanaes 2005), which is correct for any closed, consistently oriented surface. The search
+// stops once no unvisited triangle can be more than 0.02 mm closer, so every distance is the
+// exact distance to some triangle and at most 0.02 mm above the true minimum. No grid is
+// involved: far from the surface it is as accurate as near it.
 #pragma once
 #include "be/GeometryTypes.h"
 
