@@ -42,7 +42,7 @@ function(be_add_pvpython name label timeout script)
 endfunction()
 
 # --- pvpython: the public API ---------------------------------------------------------------
-foreach(t plugin_proxies io_nibabel writers bad_input sh_dipy tracking hardi_model)
+foreach(t plugin_proxies io_nibabel writers bad_input sh_dipy tracking colormaps hardi_model)
   if(EXISTS ${be_py}/test_${t}.py)
     be_add_pvpython(pvpython_${t} pvpython 300 test_${t}.py)
   endif()
