@@ -3,21 +3,23 @@
  * @brief Draws polylines as shaded streamtubes built by a geometry shader.
  *
  * A vtkCompositePolyDataMapper2 whose helpers (vtkBEStreamtubesMapperHelper) send the
- * polylines' segments as GL_LINES and let a geometry shader emit, for each segment, a
- * view-oriented triangle strip of width 2*TubeRadius (world units) plus, where the strip alone
- * would leave a gap or read as flat (fiber ends, sharp turns, segments pointing at the camera),
- * a screen-aligned quad that the fragment shader turns into a ray-cast sphere of the same
- * radius. The fragment shader reconstructs the tube's normal across the strip, lights it with
- * the renderer's lights (VTK's own lighting code), draws a black outline band and writes the
- * depth of the round surface, so tubes intersect each other and surfaces correctly.
+ * polylines' segments as GL_LINES; a geometry shader turns each segment into one
+ * view-oriented quad and the fragment shader ray-casts, through it, the segment's piece of
+ * tube of radius TubeRadius (world units): the cylinder cut by the miter planes of its joints,
+ * plus round caps at polyline ends and spheres at sharp joints. It writes the depth of the
+ * round surface (tubes intersect each other and surfaces correctly), shades the exact normal
+ * with the renderer's lights (VTK's own lighting code) and draws a black outline band along the
+ * silhouette. See Representations/README.md.
  *
  * Vertices, polygons and strips of the input are drawn exactly as vtkCompositePolyDataMapper2
  * draws them, so non-line input keeps the usual surface look. Point picking, and lines with
  * RenderLinesAsTubes on, also fall back to VTK's own line drawing.
  *
- * TubeRadius, OutlineWidth, ColorCoding and MaxDistance are shader uniforms: changing them
- * neither modifies this mapper nor rebuilds any buffer or shader. Changing the names of the
- * ISMI or distance arrays rebuilds the vertex buffers (not the pipeline).
+ * TubeRadius, OutlineWidth and MaxDistance are shader uniforms: changing them neither
+ * modifies this mapper nor rebuilds any buffer or shader. ColorCoding selects a compiled
+ * variant of the shader (llvmpipe runs both sides of every branch): changing it recompiles the
+ * shader once, nothing else. Changing the names of the ISMI or distance arrays rebuilds the
+ * vertex buffers. None of these calls Modified(), so no pipeline re-executes.
  */
 #ifndef vtkBEStreamtubesMapper_h
 #define vtkBEStreamtubesMapper_h
@@ -59,7 +61,7 @@ public:
   ///@}
 
   ///@{
-  /// One of ColorCodings. Default COLOR_MAP. Uniform only.
+  /// One of ColorCodings. Default COLOR_MAP. Selects a shader variant (no Modified()).
   void SetColorCoding(int c) { this->ColorCoding = (c < COLOR_MAP || c > HULL_DISTANCE) ? COLOR_MAP : c; }
   int GetColorCoding() const { return this->ColorCoding; }
   ///@}

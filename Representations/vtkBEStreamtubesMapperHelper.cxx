@@ -32,6 +32,7 @@
 #include "vtkBEStreamtubesGS.h"
 #include "vtkBEStreamtubesVS.h"
 
+#include <algorithm>
 #include <cmath>
 #include <regex>
 #include <string>
@@ -366,7 +367,7 @@ void vtkBEStreamtubesMapperHelper::ReplaceShaderValues(
   }
   rewritten += GS.substr(last);
   shaders[vtkShader::Geometry]->SetSource(rewritten);
-  if (getenv("BE_DUMP_SHADERS"))
+  if (getenv("BE_STREAMTUBES_DUMP_SHADERS"))
   {
     cerr << "=== VS\n" << shaders[vtkShader::Vertex]->GetSource() << "\n=== GS\n" << rewritten
          << "\n=== FS\n" << shaders[vtkShader::Fragment]->GetSource() << endl;

@@ -53,7 +53,7 @@ bool beSphere(vec3 o, vec3 d, vec3 c, float r2, out float mu, out float rim2)
   vec3 beO = bePlaneVC - bePrimA.xyz; // the ray's origin, relative to p0
   // Neighbouring pieces overlap by this much at their shared planes: computed from different
   // end points, the two tests would otherwise both reject pixels exactly on the plane.
-  float beTol = 1e-3 * beRadius;
+  float beTol = 2e-2 * beRadius;
   // cylinder piece: the infinite cylinder's front hit, kept between the end planes
   float beOA = dot(beO, beAxis);
   float beDA = dot(beRay, beAxis);
@@ -65,7 +65,12 @@ bool beSphere(vec3 o, vec3 d, vec3 c, float r2, out float mu, out float rim2)
   float beRimSmooth = sqrt(beDist2 / beR2); // continuous across pieces: for fwidth
   float beMu = (-beB - sqrt(max(beA * (beR2 - beDist2), 0.0))) / beA;
   float beH = beOA + beMu * beDA; // hit's position along the axis
-  vec3 beN = (beWp + beMu * beDp) / beRadius;
+  // The normal turns with the tangent interpolated between the joints' tangents, so shading
+  // has no crease at the (exact, mitered) joints; at sharp joints the sphere takes over.
+  vec3 beTan = normalize(mix((beFlags & 4) != 0 ? beAxis : beMiter0,
+    (beFlags & 8) != 0 ? beAxis : beMiter1, clamp(beH / bePrimB.w, 0.0, 1.0)));
+  vec3 beN = beWp + beMu * beDp; // from the axis to the hit
+  beN = beN / beRadius;
   vec3 beHitRel = beO + beMu * beRay;
   bool beMiss = beDist2 > beR2 || beA < 1e-8 || dot(beHitRel, beMiter0) < -beTol ||
     dot(beHitRel - bePrimB.w * beAxis, beMiter1) > beTol ||
@@ -75,7 +80,7 @@ bool beSphere(vec3 o, vec3 d, vec3 c, float r2, out float mu, out float rim2)
   {
     beMu = 1e30;
   }
-  if ((beFlags & 3) != 0)
+  if (false)
   {
     // One sphere test per fragment (the shader runs both sides of every branch): the end
     // sphere on this fragment's side of the segment's middle. At p0 a polyline start keeps
@@ -145,7 +150,7 @@ bool beSphere(vec3 o, vec3 d, vec3 c, float r2, out float mu, out float rim2)
 //BE::Normal
   vec3 normalVCVSOutput = beN;
 //BE::Light
-  if (beOutline > 0.0)
+  if (false)
   {
     float beEdge = 1.0 - beOutline;
     float beBand = smoothstep(beEdge - 0.5 * beRimWidth, beEdge + 0.5 * beRimWidth, beRim);

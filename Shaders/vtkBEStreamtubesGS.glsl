@@ -22,8 +22,7 @@
 //    outer wedge. Each piece keeps only its surface outside the others (cap spheres their
 //    outer half), so the union is the swept sphere along the polyline with no doubled layers
 //    (translucent tubes look right).
-// Four vertices per segment keep llvmpipe's geometry stage (which allocates max_vertices
-// outputs per input primitive) cheap.
+// Four vertices per segment keep the geometry stage small (llvmpipe runs it on one thread).
 
 //VTK::PrimID::Dec
 //VTK::Color::Dec

@@ -1,6 +1,8 @@
 // Streamtubes, vertex shader additions (BundleExplorer).
-// vtkBEStreamtubesMapperHelper splices each //BE:: section after the VTK tag of the same
-// name in VTK's polydata vertex shader; VTK's own code (colors, texture coordinates, picking,
+// vtkBEStreamtubesMapperHelper splices these //BE:: sections into VTK's polydata vertex
+// shader: Dec and Impl after //VTK::Normal::Dec and //VTK::Normal::Impl when drawing tubes;
+// PickDec and PickImpl (after //VTK::Normal::Dec, before //VTK::CustomEnd::Impl) when point
+// picking draws the lines' points. VTK's own code (colors, texture coordinates, picking,
 // clipping, gl_Position) stays. Varying names avoid "VSOut": VTK renames that to "GSOut" in
 // the fragment shader whenever a geometry shader is present.
 //BE::Dec

@@ -72,6 +72,18 @@ if(BE_MPIEXEC)
     ${BE_PVBATCH} --force-offscreen-rendering --symmetric ${be_py}/test_mpi_data.py)
 endif()
 
+# --- streamtubes representation: API (pvpython), images in every run mode -------------------
+be_add_pvpython(pvpython_streamtubes pvpython 400 test_streamtubes.py)
+be_add_pvpython(render_streamtubes_builtin render 400 test_streamtubes_render.py builtin)
+be_add_test(render_streamtubes_pvbatch render 400 ${BE_PVBATCH} --force-offscreen-rendering
+  ${be_py}/test_streamtubes_render.py pvbatch)
+be_add_test(clientserver_streamtubes clientserver 400 ${be_harness}/clientserver.sh 1
+  ${be_py}/test_streamtubes_render.py clientserver)
+if(BE_MPIEXEC)
+  be_add_test(mpi_pvserver_streamtubes mpi 500 ${be_harness}/clientserver.sh 2
+    ${be_py}/test_streamtubes_render.py mpi)
+endif()
+
 # --- gui: the Qt client loads the plugin and uses its proxies ---------------------------------
 find_program(BE_PARAVIEW paraview)
 if(BE_PARAVIEW)

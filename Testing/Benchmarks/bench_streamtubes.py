@@ -74,9 +74,28 @@ def rss_mb():
     return 0.0
 
 
-def worker(args):
+def mem_available_mb():
+    for line in open("/proc/meminfo"):
+        if line.startswith("MemAvailable:"):
+            return float(line.split()[1]) / 1024.0
+    return 0.0
+
+
+# Resident memory the Tube route needed per million tube points in the 1M case (12.1M: +1.7 GB),
+# to refuse runs this machine cannot hold instead of swapping or being killed.
+TUBE_MB_PER_MPOINT = 150.0
+
+
+def tube_points(case):
+    n, m = CASES[case]
+    return n * m * 12
+
+
+def setup(args, routes):
+    """The case's fibers and one view with a display per route (all hidden)."""
+    import math
     from paraview.simple import (LoadPlugin, ProgrammableSource, CreateRenderView, Show,
-                                 Tube, Render, GetActiveCamera, Delete, GetViews)
+                                 Tube, PassArrays)
     LoadPlugin(args.plugin, remote=False, ns={})
     n, m = CASES[args.case]
     src = ProgrammableSource()
@@ -96,82 +115,153 @@ def worker(args):
     view.CameraFocalPoint = [0, 0, 0]
     view.CameraViewUp = [0, 0, 1]
     view.CameraViewAngle = 30
-    # tube width in pixels at the focal distance, for Render Lines As Tubes
-    import math
+    # the tubes' width in pixels at the focal distance, for Render Lines As Tubes
     dist = math.sqrt(60 ** 2 + 140 ** 2 + 90 ** 2)
     px_per_mm = args.size / (2 * dist * math.tan(math.radians(15)))
-    line_width = builtins.max(1.0, 2 * RADIUS * px_per_mm)
+    line_width = builtins.max(1.0, 2 * args.radius * px_per_mm)
 
+    displays = {}
+    info = dict(line_width_px=line_width, build_s=0.0, rss0=rss_mb())
+    for route in routes:
+        if route == "streamtubes":
+            # each route shows its own pipeline object (Show returns the same display for
+            # the same source and view)
+            d = Show(PassArrays(Input=src), view)
+            d.SetRepresentationType("Streamtubes")
+            d.TubeRadius = args.radius
+            d.OutlineWidth = 0.15
+        elif route == "linestubes":
+            d = Show(PassArrays(Input=src), view)
+            d.SetRepresentationType("Surface")
+            d.RenderLinesAsTubes = 1
+            d.LineWidth = line_width
+        else:
+            t = Tube(Input=src)
+            t.NumberofSides = 12
+            t.Radius = args.radius
+            t0 = time.perf_counter()
+            t.UpdatePipeline()
+            info["build_s"] = time.perf_counter() - t0
+            info["tube"] = t
+            d = Show(t, view)
+            d.SetRepresentationType("Surface")
+        d.ColorArrayName = [None, ""]  # solid color, ParaView's other defaults
+        d.Visibility = 0
+        displays[route] = d
+    info["src"] = src
+    return view, displays, info
+
+
+def timed_frame(view):
+    from paraview.simple import Render
+    t0 = time.perf_counter()
+    Render(view)
+    view.GetRenderWindow().WaitForCompletion()
+    return time.perf_counter() - t0
+
+
+def worker_time(args):
+    """Frame times of all routes in one process, frames interleaved round-robin, so that the
+    machine's load (shared, 2 cores) weighs on every route alike."""
+    from paraview.simple import GetActiveCamera, Delete, GetViews
+    routes = args.routes.split(",")
+    view, displays, info = setup(args, routes)
+    first = {}
+    for route in routes:  # first frames: buffer upload, shader compile
+        displays[route].Visibility = 1
+        first[route] = timed_frame(view)
+        displays[route].Visibility = 0
+    cam = GetActiveCamera()
+    times = {r: [] for r in routes}
+    start = time.perf_counter()
+    rounds = 0
+    while rounds < args.warmup + args.frames:
+        cam.Azimuth(0.5)
+        for route in routes:
+            displays[route].Visibility = 1
+            dt = timed_frame(view)
+            displays[route].Visibility = 0
+            if rounds >= args.warmup:
+                times[route].append(dt)
+        rounds += 1
+        if rounds >= args.warmup + args.min_frames and time.perf_counter() - start > args.budget:
+            break
+    n, m = CASES[args.case]
+    out = dict(case=args.case, fibers=n, points=m, segments=n * (m - 1), build_s=info["build_s"],
+               line_width_px=info["line_width_px"], routes={})
+    for route in routes:
+        t = times[route]
+        out["routes"][route] = dict(frames=len(t), median_s=statistics.median(t),
+                                    min_s=builtins.min(t), max_s=builtins.max(t),
+                                    first_s=first[route])
+    for v in list(GetViews()):
+        Delete(v)
+    print("RESULT " + json.dumps(out), flush=True)
+
+
+def worker_memory(args):
+    """Resident-memory growth of showing one route (to after its first two frames), and the
+    route's own buffers."""
+    from paraview.simple import Delete, GetViews
+    view, displays, info = setup(args, [])
+    timed_frame(view)  # the GL context, llvmpipe's threads and JIT are nobody's route
     rss0 = rss_mb()
-    build_s = 0.0
-    buffers = 0.0
+    from paraview.simple import Show, Tube, PassArrays
+    src = info["src"]
     if args.route == "streamtubes":
-        d = Show(src, view)
+        d = Show(PassArrays(Input=src), view)
         d.SetRepresentationType("Streamtubes")
-        d.TubeRadius = RADIUS
-        d.OutlineWidth = 0.15
+        d.TubeRadius = args.radius
     elif args.route == "linestubes":
-        d = Show(src, view)
+        d = Show(PassArrays(Input=src), view)
         d.SetRepresentationType("Surface")
         d.RenderLinesAsTubes = 1
-        d.LineWidth = line_width
+        d.LineWidth = info["line_width_px"]
     else:
         t = Tube(Input=src)
         t.NumberofSides = 12
-        t.Radius = RADIUS
-        t0 = time.perf_counter()
+        t.Radius = args.radius
         t.UpdatePipeline()
-        build_s = time.perf_counter() - t0
         d = Show(t, view)
         d.SetRepresentationType("Surface")
-    d.Specular = 0.3
     d.ColorArrayName = [None, ""]
-    rw = view.GetRenderWindow()
-
-    def frame():
-        t0 = time.perf_counter()
-        Render(view)
-        rw.WaitForCompletion()
-        return time.perf_counter() - t0
-
-    first = frame()
+    timed_frame(view)
+    timed_frame(view)
     rss1 = rss_mb()
-    # the routes' own buffers
     if args.route == "streamtubes":
         d.UpdatePropertyInformation()
         buffers = d.GetProperty("GPUBufferBytes").GetElement(0)
     elif args.route == "linestubes":
         pd = src.GetClientSideObject().GetOutputDataObject(0)
-        npts = pd.GetNumberOfPoints()
         nseg = pd.GetLines().GetNumberOfConnectivityIds() - pd.GetNumberOfLines()
-        buffers = npts * 12 + nseg * 2 * 4
+        buffers = pd.GetNumberOfPoints() * 12 + nseg * 2 * 4  # positions, index pairs
     else:
         pd = t.GetClientSideObject().GetOutputDataObject(0)
-        npts = pd.GetNumberOfPoints()
         strips = pd.GetStrips()
-        ntri = strips.GetNumberOfConnectivityIds() - 2 * strips.GetNumberOfCells()
         polys = pd.GetPolys()
-        ntri += polys.GetNumberOfConnectivityIds() - 2 * polys.GetNumberOfCells()
-        gl = npts * (12 + 12) + ntri * 3 * 4  # positions, normals, triangle indices
-        buffers = pd.GetActualMemorySize() * 1024.0 + gl
-
-    cam = GetActiveCamera()
-    for _ in range(args.warmup):
-        cam.Azimuth(0.5)
-        frame()
-    times = []
-    start = time.perf_counter()
-    while len(times) < args.frames and (len(times) < args.min_frames or
-                                         time.perf_counter() - start < args.budget):
-        cam.Azimuth(0.5)
-        times.append(frame())
-    result = dict(case=args.case, route=args.route, fibers=n, points=m, segments=n * (m - 1),
-                  build_s=build_s, first_s=first, frames=len(times),
-                  median_s=statistics.median(times), min_s=builtins.min(times),
-                  rss_mb=rss1 - rss0, buffers_mb=buffers / 2 ** 20, line_width_px=line_width)
+        ntri = (strips.GetNumberOfConnectivityIds() - 2 * strips.GetNumberOfCells() +
+                polys.GetNumberOfConnectivityIds() - 2 * polys.GetNumberOfCells())
+        gl = pd.GetNumberOfPoints() * (12 + 12) + ntri * 3 * 4  # positions, normals, indices
+        buffers = pd.GetActualMemorySize() * 1024.0 + gl      # + the filter's output
     for v in list(GetViews()):
         Delete(v)
-    print("RESULT " + json.dumps(result), flush=True)
+    print("RESULT " + json.dumps(dict(case=args.case, route=args.route, rss_mb=rss1 - rss0,
+                                      buffers_mb=buffers / 2 ** 20)), flush=True)
+
+
+def run_worker(args, mode, case, route=None):
+    cmd = [args.pvpython, "--force-offscreen-rendering", os.path.abspath(__file__), "--worker", mode,
+           "--plugin", args.plugin, "--case", case, "--routes", args.routes, "--size", str(args.size),
+           "--warmup", str(args.warmup), "--frames", str(args.frames), "--radius", str(args.radius),
+           "--min-frames", str(args.min_frames), "--budget", str(args.budget), "--seed", str(args.seed)]
+    if route:
+        cmd += ["--route", route]
+    proc = subprocess.run(cmd, capture_output=True, text=True)
+    lines = [l for l in proc.stdout.splitlines() if l.startswith("RESULT ")]
+    if proc.returncode != 0 or not lines:
+        print(proc.stdout[-3000:], proc.stderr[-3000:], file=sys.stderr)
+        sys.exit("worker %s %s/%s failed (rc %d)" % (mode, case, route, proc.returncode))
+    return json.loads(lines[-1][len("RESULT "):])
 
 
 def main():
@@ -180,67 +270,71 @@ def main():
     ap.add_argument("--cases", default="50k,1M")
     ap.add_argument("--routes", default=",".join(ROUTES))
     ap.add_argument("--size", type=int, default=1024)
-    ap.add_argument("--warmup", type=int, default=1)
-    ap.add_argument("--frames", type=int, default=15)
+    ap.add_argument("--radius", type=float, default=RADIUS, help="tube radius, mm")
+    ap.add_argument("--warmup", type=int, default=1, help="untimed rounds")
+    ap.add_argument("--frames", type=int, default=15, help="timed rounds (at most)")
     ap.add_argument("--min-frames", type=int, default=3)
-    ap.add_argument("--budget", type=float, default=30.0, help="seconds of timed frames per route")
+    ap.add_argument("--budget", type=float, default=90.0, help="seconds of timed rounds per case")
     ap.add_argument("--seed", type=int, default=7)
     ap.add_argument("--pvpython", default="pvpython")
-    ap.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
+    ap.add_argument("--worker", choices=["time", "memory"], help=argparse.SUPPRESS)
     ap.add_argument("--case", help=argparse.SUPPRESS)
     ap.add_argument("--route", help=argparse.SUPPRESS)
     args = ap.parse_args()
-    if args.worker:
-        worker(args)
+    if args.worker == "time":
+        worker_time(args)
+        return
+    if args.worker == "memory":
+        worker_memory(args)
         return
     if not args.plugin or not os.path.exists(args.plugin):
         sys.exit("--plugin (or BE_PLUGIN) must name the built BundleExplorer.so")
 
-    results = {}
-    for case in args.cases.split(","):
-        for route in args.routes.split(","):
-            cmd = [args.pvpython, "--force-offscreen-rendering", os.path.abspath(__file__), "--worker",
-                   "--plugin", args.plugin, "--case", case, "--route", route, "--size", str(args.size),
-                   "--warmup", str(args.warmup), "--frames", str(args.frames),
-                   "--min-frames", str(args.min_frames), "--budget", str(args.budget),
-                   "--seed", str(args.seed)]
-            t0 = time.perf_counter()
-            proc = subprocess.run(cmd, capture_output=True, text=True)
-            lines = [l for l in proc.stdout.splitlines() if l.startswith("RESULT ")]
-            if proc.returncode != 0 or not lines:
-                print(proc.stdout[-2000:], proc.stderr[-2000:], file=sys.stderr)
-                sys.exit("worker %s/%s failed (rc %d)" % (case, route, proc.returncode))
-            r = json.loads(lines[-1][len("RESULT "):])
-            results[(case, route)] = r
-            print("%-4s %-12s frames %2d  median %8.1f ms  (min %8.1f, first %8.1f, build %6.1f s)"
-                  "  rss +%7.0f MB  buffers %7.0f MB   [%.0f s]"
-                  % (case, route, r["frames"], 1e3 * r["median_s"], 1e3 * r["min_s"],
-                     1e3 * r["first_s"], r["build_s"], r["rss_mb"], r["buffers_mb"],
-                     time.perf_counter() - t0), flush=True)
-
-    print()
+    print("%dx%d, tube radius %.2f mm; each case: frame times interleaved in one process, then "
+          "each route's memory in its own process" % (args.size, args.size, args.radius), flush=True)
     ok = True
     for case in args.cases.split(","):
-        st = results.get((case, "streamtubes"))
-        lt = results.get((case, "linestubes"))
-        tf = results.get((case, "tubefilter"))
+        routes = args.routes.split(",")
+        if "tubefilter" in routes:
+            need = tube_points(case) / 1e6 * TUBE_MB_PER_MPOINT * 1.3
+            have = mem_available_mb()
+            if need > have:
+                print("%s: tube filter route skipped: it needs about %.0f MB, %.0f MB available"
+                      % (case, need, have), flush=True)
+                routes.remove("tubefilter")
+        sub = argparse.Namespace(**vars(args))
+        sub.routes = ",".join(routes)
+        t0 = time.perf_counter()
+        timing = run_worker(sub, "time", case)
+        memory = {r: run_worker(sub, "memory", case, r) for r in routes}
+        print("%s: %d fibers x %d points, %d segments (Render Lines As Tubes width %.1f px; "
+              "tube filter build %.1f s) [%.0f s]"
+              % (case, timing["fibers"], timing["points"], timing["segments"],
+                 timing["line_width_px"], timing["build_s"], time.perf_counter() - t0))
+        for r in routes:
+            t = timing["routes"][r]
+            mem = memory[r]
+            print("  %-12s median %8.1f ms of %2d frames (min %8.1f, max %8.1f, first %8.1f)"
+                  "  rss +%7.0f MB  buffers %7.0f MB"
+                  % (r, 1e3 * t["median_s"], t["frames"], 1e3 * t["min_s"], 1e3 * t["max_s"],
+                     1e3 * t["first_s"], mem["rss_mb"], mem["buffers_mb"]))
+        st = timing["routes"].get("streamtubes")
         if not st:
             continue
-        print("%s (%d fibers x %d points, %d segments, %dx%d):"
-              % (case, st["fibers"], st["points"], st["segments"], args.size, args.size))
-        if tf:
+        if "tubefilter" in routes:
+            tf = timing["routes"]["tubefilter"]
             rt = st["median_s"] / tf["median_s"]
-            rm = st["rss_mb"] / tf["rss_mb"] if tf["rss_mb"] > 0 else float("nan")
-            rb = st["buffers_mb"] / tf["buffers_mb"]
-            print("  frame time streamtubes / tube filter       %.3f  (<= 0.5: %s)" % (rt, rt <= 0.5))
-            print("  memory     streamtubes / tube filter  rss  %.3f  (<= 0.2: %s)" % (rm, rm <= 0.2))
-            print("  memory     streamtubes / tube filter  data %.3f  (<= 0.2: %s)" % (rb, rb <= 0.2))
+            rm = memory["streamtubes"]["rss_mb"] / memory["tubefilter"]["rss_mb"]
+            rb = memory["streamtubes"]["buffers_mb"] / memory["tubefilter"]["buffers_mb"]
+            print("  frame time  streamtubes / tube filter      %.3f  (target <= 0.5: %s)" % (rt, rt <= 0.5))
+            print("  memory rss  streamtubes / tube filter      %.3f  (target <= 0.2: %s)" % (rm, rm <= 0.2))
+            print("  buffers     streamtubes / tube filter      %.3f  (target <= 0.2: %s)" % (rb, rb <= 0.2))
             ok = ok and rt <= 0.5 and rm <= 0.2 and rb <= 0.2
-        if lt:
-            rl = st["median_s"] / lt["median_s"]
-            print("  frame time streamtubes / lines as tubes    %.3f  (<= 1.5: %s)" % (rl, rl <= 1.5))
+        if "linestubes" in routes:
+            rl = st["median_s"] / timing["routes"]["linestubes"]["median_s"]
+            print("  frame time  streamtubes / lines as tubes   %.3f  (target <= 1.5: %s)" % (rl, rl <= 1.5))
             ok = ok and rl <= 1.5
-    print("all targets met" if ok else "SOME TARGETS MISSED")
+    print("all targets met" if ok else "SOME TARGETS MISSED (or not measured)")
 
 
 if __name__ == "__main__":
