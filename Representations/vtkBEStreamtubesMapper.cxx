@@ -2,7 +2,10 @@
 
 #include "vtkBEStreamtubesMapperHelper.h"
 
+#include "vtkMath.h"
 #include "vtkObjectFactory.h"
+
+#include <algorithm>
 
 //------------------------------------------------------------------------------
 vtkStandardNewMacro(vtkBEStreamtubesMapper);
@@ -42,6 +45,28 @@ void vtkBEStreamtubesMapper::SetDistanceArrayName(const char* name)
   {
     this->DistanceArrayName = value;
     this->ValueArraysTime.Modified();
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkBEStreamtubesMapper::ComputeBounds()
+{
+  // The superclass keeps Bounds as they are while its cache is valid: hand it back its own
+  // values, so the radius is added once.
+  if (this->HavePointBounds)
+  {
+    std::copy(this->PointBounds, this->PointBounds + 6, this->Bounds);
+  }
+  this->Superclass::ComputeBounds();
+  std::copy(this->Bounds, this->Bounds + 6, this->PointBounds);
+  this->HavePointBounds = true;
+  if (vtkMath::AreBoundsInitialized(this->Bounds))
+  {
+    for (int i = 0; i < 3; ++i)
+    {
+      this->Bounds[2 * i] -= this->TubeRadius;
+      this->Bounds[2 * i + 1] += this->TubeRadius;
+    }
   }
 }
 

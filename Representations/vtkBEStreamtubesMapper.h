@@ -94,6 +94,13 @@ protected:
 
   vtkCompositeMapperHelper2* CreateHelper() override;
 
+  /// The superclass's bounds grown by TubeRadius: the actor's bounds then hold the tubes,
+  /// for the renderer's clipping range and IceT's per-rank screen regions (which crop
+  /// whatever lies outside them). Follows radius changes without Modified().
+  void ComputeBounds() override;
+  double PointBounds[6];
+  bool HavePointBounds = false;
+
   double TubeRadius = 0.25;
   double OutlineWidth = 0.15;
   int ColorCoding = COLOR_MAP;

@@ -2,8 +2,15 @@
 
 #include "vtkBEStreamtubesMapper.h"
 
+#include "vtkInformation.h"
+#include "vtkMath.h"
+#include "vtkMatrix4x4.h"
 #include "vtkObjectFactory.h"
 #include "vtkPVLODActor.h"
+#include "vtkPVRenderView.h"
+
+#include <algorithm>
+#include <cmath>
 
 namespace
 {
@@ -108,6 +115,40 @@ void vtkBEStreamtubesRepresentation::SetDistanceArrayName(const char* name)
 const char* vtkBEStreamtubesRepresentation::GetDistanceArrayName()
 {
   return Tubes(this->Mapper)->GetDistanceArrayName();
+}
+
+int vtkBEStreamtubesRepresentation::ProcessViewRequest(
+  vtkInformationRequestKey* request_type, vtkInformation* inInfo, vtkInformation* outInfo)
+{
+  if (!this->Superclass::ProcessViewRequest(request_type, inInfo, outInfo))
+  {
+    return 0;
+  }
+  // The superclass has just set VisibleDataBounds as the view's geometry bounds; set them
+  // again, grown by the radius. The view asks on every update, also after a property change
+  // that only changed the radius, so the bounds follow it without re-executing anything.
+  if (request_type == vtkPVView::REQUEST_UPDATE() &&
+    vtkMath::AreBoundsInitialized(this->VisibleDataBounds))
+  {
+    vtkMatrix4x4* m = this->Actor->GetMatrix();
+    // the radius is in world units; the bounds are in data units (before the actor's matrix)
+    double scale = 1.0;
+    for (int j = 0; j < 3; ++j)
+    {
+      const double c = std::sqrt(m->GetElement(0, j) * m->GetElement(0, j) +
+        m->GetElement(1, j) * m->GetElement(1, j) + m->GetElement(2, j) * m->GetElement(2, j));
+      scale = j == 0 ? c : std::min(scale, c);
+    }
+    const double grow = this->GetTubeRadius() / std::max(scale, 1e-12);
+    double bounds[6];
+    for (int i = 0; i < 3; ++i)
+    {
+      bounds[2 * i] = this->VisibleDataBounds[2 * i] - grow;
+      bounds[2 * i + 1] = this->VisibleDataBounds[2 * i + 1] + grow;
+    }
+    vtkPVRenderView::SetGeometryBounds(inInfo, this, bounds, m);
+  }
+  return 1;
 }
 
 double vtkBEStreamtubesRepresentation::GetGPUBufferBytes()

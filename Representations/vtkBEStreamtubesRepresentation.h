@@ -68,6 +68,12 @@ public:
   /// render; on the rendering process only). Reported by the benchmark.
   double GetGPUBufferBytes();
 
+  /// As the superclass, but the bounds reported to the view (camera reset, clipping range,
+  /// and IceT's per-rank screen regions, which crop anything outside them) grow by the
+  /// tube radius: the tubes reach that far beyond the points.
+  int ProcessViewRequest(vtkInformationRequestKey* request_type, vtkInformation* inInfo,
+    vtkInformation* outInfo) override;
+
 protected:
   vtkBEStreamtubesRepresentation();
   ~vtkBEStreamtubesRepresentation() override;

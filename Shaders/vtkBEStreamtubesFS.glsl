@@ -64,23 +64,31 @@ bool beSphere(vec3 o, vec3 d, vec3 c, float r2, out float mu, out float rim2)
   float beDist2 = max(dot(beWp, beWp) - beB * beB / beA, 0.0); // ray to axis, squared
   float beRimSmooth = sqrt(beDist2 / beR2); // continuous across pieces: for fwidth
   float beMu = (-beB - sqrt(max(beA * (beR2 - beDist2), 0.0))) / beA;
-  float beH = beOA + beMu * beDA; // hit's position along the axis
-  // The normal turns with the tangent interpolated between the joints' tangents, so shading
-  // has no crease at the (exact, mitered) joints; at sharp joints the sphere takes over.
-  vec3 beTan = normalize(mix((beFlags & 4) != 0 ? beAxis : beMiter0,
-    (beFlags & 8) != 0 ? beAxis : beMiter1, clamp(beH / bePrimB.w, 0.0, 1.0)));
-  vec3 beN = beWp + beMu * beDp; // from the axis to the hit
-  beN = beN / beRadius;
   vec3 beHitRel = beO + beMu * beRay;
-  bool beMiss = beDist2 > beR2 || beA < 1e-8 || dot(beHitRel, beMiter0) < -beTol ||
-    dot(beHitRel - bePrimB.w * beAxis, beMiter1) > beTol ||
-    ((beFlags & 4) != 0 && beH < -beTol) || ((beFlags & 8) != 0 && beH > bePrimB.w + beTol);
+  // The piece's end planes: the joint's miter plane (normal = the vertex tangent, shared by
+  // both pieces at the joint), or at a sharp joint the plane square to this segment (the
+  // miter plane there would run nearly along the tube and cut a notch into it).
+  vec3 beEnd0 = (beFlags & 4) != 0 ? beAxis : beMiter0;
+  vec3 beEnd1 = (beFlags & 8) != 0 ? beAxis : beMiter1;
+  // Signed distances of the hit from them (>= 0 inside the piece). Their ratio beF runs from
+  // 0 on the first plane to 1 on the second; the pieces at a joint share that plane, so
+  // anything interpolated with beF is continuous across it.
+  float beD0 = dot(beHitRel, beEnd0);
+  float beD1 = -dot(beHitRel - bePrimB.w * beAxis, beEnd1);
+  float beF = clamp(beD0 / max(beD0 + beD1, 1e-20), 0.0, 1.0);
+  // The normal: from the axis to the hit, with its component along the tangent interpolated
+  // between the end planes' normals removed. On a shared miter plane (the bisector) both
+  // pieces then give the same normal, so shading has no crease at joints.
+  vec3 beTan = normalize(mix(beEnd0, beEnd1, beF));
+  vec3 beN = beWp + beMu * beDp;
+  beN = normalize(beN - dot(beN, beTan) * beTan + 1e-12 * beWp);
+  bool beMiss = beDist2 > beR2 || beA < 1e-8 || beD0 < -beTol || beD1 < -beTol;
   float beRim = beRimSmooth;
   if (beMiss)
   {
     beMu = 1e30;
   }
-  if (false)
+  if ((beFlags & 3) != 0)
   {
     // One sphere test per fragment (the shader runs both sides of every branch): the end
     // sphere on this fragment's side of the segment's middle. At p0 a polyline start keeps
@@ -103,6 +111,8 @@ bool beSphere(vec3 o, vec3 d, vec3 c, float r2, out float mu, out float rim2)
       beRim = sqrt(clamp(rim2, 0.0, 1.0));
       beN = h / beRadius;
       beHitRel = h + c;
+      beF = atStart ? 0.0 : 1.0;
+      beTan = atStart ? beEnd0 : beEnd1;
     }
     beMiss = beMu > 1e29;
   }
@@ -122,11 +132,10 @@ bool beSphere(vec3 o, vec3 d, vec3 c, float r2, out float mu, out float rim2)
 //BE::Color
 #if BE_COLOR_CODING != 0
   {
-    // position along the segment, for per-vertex values
-    float beAlong = clamp(dot(beHitRel, beAxis) / bePrimB.w, 0.0, 1.0);
+    float beAlong = beF; // 0 on the first joint's plane, 1 on the second's
     vec3 beColor = beNanColor;
 #if BE_COLOR_CODING == 1
-    beColor = abs(normalize(beTangentVCMC * mix(beMiter0, beMiter1, beAlong)));
+    beColor = abs(normalize(beTangentVCMC * beTan));
 #elif BE_COLOR_CODING == 2 && defined(BE_VALUES)
     float v = mix(beValues.x, beValues.z, beAlong);
     if ((beHasValues & 1) != 0 && v > -1e19)
@@ -150,7 +159,7 @@ bool beSphere(vec3 o, vec3 d, vec3 c, float r2, out float mu, out float rim2)
 //BE::Normal
   vec3 normalVCVSOutput = beN;
 //BE::Light
-  if (false)
+  if (beOutline > 0.0)
   {
     float beEdge = 1.0 - beOutline;
     float beBand = smoothstep(beEdge - 0.5 * beRimWidth, beEdge + 0.5 * beRimWidth, beRim);

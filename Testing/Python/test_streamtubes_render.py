@@ -13,8 +13,9 @@ Scenes (ProgrammableSource, so they are generated where the data lives, also on 
   ismi        the bundle, ISMI coding (white / yellow / red), joint spheres included
   distance    the bundle, hull-distance coding (red near, white beyond MaxDistance)
   joints      close-up of a zigzag (20..170 degree turns) and a helix: no gaps or kinks
-  endon       a straight fiber seen exactly end-on, and a bent one whose middle points at
-              the camera: round cross-sections, no flips
+  endon       fibers whose tangent is the view ray: a straight one seen exactly end-on (its
+              round cap), an S-curve whose middle points at the eye, a hook with one segment
+              along the ray (a round cross-section between two side segments): no flips
   crossing    two layers of tubes at the same depth, crossing through each other, and an
               opaque sphere (a stand-in hull) cutting through tubes: per-fragment depth
   outline     the bundle with OutlineWidth 0 (off) and thin tubes, parallel projection
@@ -77,10 +78,24 @@ def zigzag():
     return [(pts, None), (helix, None)]
 
 def endon():
+    # The camera sits at EYE (see show_scene). Three fibers whose tangent is the view ray:
+    eye = (0.0, 0.0, 24.0)
+    def unit(v):
+        n = math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); return tuple(c / n for c in v)
+    def toward_eye(p):
+        return unit(tuple(e - c for e, c in zip(eye, p)))
+    # a straight fiber on the view ray: only its round cap shows
     straight = [(0.0, 0.0, -6.0 + 1.0 * i) for i in range(7)]
-    # bent in the x-z plane; at its middle it runs straight at the camera (+z)
-    bent = [(3.0 + 2.5 * s * s, 1.5, 4.0 * s) for s in [(i - 10) / 10.0 for i in range(21)]]
-    return [(straight, None), (bent, None)]
+    # an S-curve whose middle point's tangent points exactly at the eye
+    m = (4.5, 2.0, 0.0); t = toward_eye(m)
+    n = unit((t[1], -t[0], 0.0))
+    scurve = [tuple(m[j] + 3.0 * s * t[j] + 2.0 * s * abs(s) * n[j] for j in range(3))
+              for s in [(i - 10) / 10.0 for i in range(21)]]
+    # a hook: in from the side, one segment exactly along the view ray, out to the other side
+    a = (-3.0, -2.5, -2.0); ta = toward_eye(a)
+    b = tuple(a[j] + 4.0 * ta[j] for j in range(3))
+    hook = [(a[0] - 3.0, a[1] + 0.5, a[2]), a, b, (b[0] + 1.0, b[1] - 2.0, b[2])]
+    return [(straight, None), (scurve, None), (hook, None)]
 
 def crossing():
     out = []
@@ -198,8 +213,8 @@ def show_scene(name, view):
         d.TubeRadius = 0.6
         d.Specular = 0.3
         Render(view)
-        # the straight fiber's axis is the view axis; the bent fiber's middle tangent too
-        set_camera(view, (0, 0, 16), (1.5, 0.5, 0), up=(0, 1, 0), angle=35.0)
+        # EYE of the generator: the fibers' tangents there run along the view rays
+        set_camera(view, (0, 0, 24), (0.5, 0.0, 0), up=(0, 1, 0), angle=30.0)
         return d
     if name == "crossing":
         d = Show(fibers("crossing"), view)
@@ -232,12 +247,27 @@ def main():
     # IceT composites tubes cut between ranks by depth; edges may differ by a pixel
     tol, bad = (3.0, 0.02) if mode == "mpi" else (2.0, 0.01)
     only = sys.argv[2:]
+    def split_check(src, name):
+        # the comparison with 1 rank means something only if the fibers are really split
+        try:
+            pid = ProcessIds(Input=src)
+        except NameError:
+            pid = ProcessIdScalars(Input=src)
+        pid.UpdatePipeline()
+        arr = pid.PointData.GetArray("ProcessId")
+        rng = arr.GetRange() if arr else None
+        betest.check(rng == (0.0, 1.0), "%s: fibers not split between 2 ranks: ProcessId range %s"
+                     % (name, rng))
+        print("mpi: %s ProcessId range %s" % (name, rng), flush=True)
+        Delete(pid)
     for name in SCENES:
         if only and name not in only:
             continue
         view = make_view()
-        show_scene(name, view)
+        d = show_scene(name, view)
         Render(view)
+        if mode == "mpi" and name != "direction":  # the phantom is generated on rank 0
+            split_check(d.Input, name)
         out = os.path.join(betest.OUTPUT, "streamtubes_%s_%s.png" % (name, mode))
         SaveScreenshot(out, view, ImageResolution=SIZE)
         betest.compare_image(out, "streamtubes_" + name, tolerance=tol, max_bad_fraction=bad)
