@@ -77,11 +77,34 @@ for prop, value in (("TubeRadius", 1.6), ("OutlineWidth", 0.0), ("OutlineWidth",
     images[(prop, value)] = img
     setattr(d, prop, old)
 
+
+
+def fraction(img, cond):
+    r, g, b = img[:, :, 0], img[:, :, 1], img[:, :, 2]
+    return float(cond(r, g, b).mean())
+
+
+def reddish(r, g, b):
+    return (r > 120) & (g < 0.6 * r) & (b < 0.6 * r)
+
+
+# the codings' colors: ISMI white / yellow / red (the bundle has all three classes)
+ismi_img = images[("ColorCoding", "ISMI")]
+yellow = fraction(ismi_img, lambda r, g, b: (r > 120) & (g > 0.8 * r) & (b < 0.5 * r))
+red = fraction(ismi_img, reddish)
+white = fraction(ismi_img, lambda r, g, b: (b > 120) & (abs(r - b) < 25) & (abs(g - b) < 25))
+print("ISMI coding: yellow %.4f red %.4f white %.4f" % (yellow, red, white), flush=True)
+betest.check(yellow > 0.005 and red > 0.005 and white > 0.005,
+             "ISMI coding lacks a class color: yellow %.4f red %.4f white %.4f" % (yellow, red, white))
+
 d.ColorCoding = "Hull Distance"
 near = render_array(view, "maxdist_default")
 d.MaxDistance = 0.5
 far = render_array(view, "maxdist_small")
 betest.check(differs(near, far), "MaxDistance had no effect")
+# red near the hull: a smaller MaxDistance turns more of the tubes white
+rn, rf = fraction(near, reddish), fraction(far, reddish)
+betest.check(rn > 2 * rf + 0.002, "Hull Distance: red %.4f at MaxDistance 5, %.4f at 0.5" % (rn, rf))
 # arrays by name: a missing array draws the NaN color, the same as another missing one
 d.DistanceArrayName = "GFA"
 gfa = render_array(view, "distname_gfa")
@@ -117,6 +140,10 @@ betest.check(npts * (12 + 16) <= gpu < npts * 80, "GPUBufferBytes %g for %d poin
 ColorBy(d, ("POINTS", "GFA"))
 lut_img = render_array(view, "colorby_gfa")
 betest.check(differs(lut_img, base), "coloring by GFA changed nothing")
+d.SetScalarBarVisibility(view, True)
+bar_img = render_array(view, "colorby_gfa_scalarbar")
+betest.check(differs(bar_img, lut_img, 0.001), "the scalar bar did not show")
+d.SetScalarBarVisibility(view, False)
 d.ColorCoding = "Direction"
 betest.check(differs(render_array(view, "colorby_gfa_direction"), lut_img),
              "the Direction coding did not override the lookup table")
@@ -153,6 +180,15 @@ def picks(rep_type):
     scenes.set_camera(v, (0, 0, 20), (0, 0, 0), up=(0, 1, 0))
     Render(v)
     SelectSurfaceCells(Rectangle=[180, 140, 220, 160])
+    # ParaView's selection highlight (magenta); on tubes with the README's route: the
+    # highlight's own lines drawn as tubes wider than the streamtubes
+    if rep_type == "Streamtubes":
+        pd.RenderLinesAsTubes = 1
+        pd.SelectionLineWidth = 25
+    path = os.path.join(betest.OUTPUT, "streamtubes_api_selected_%s.png" % rep_type)
+    Render(v)
+    SaveScreenshot(path, v, ImageResolution=[400, 300])
+    highlight = fraction(betest.read_png(path), lambda r, g, b: (r > 150) & (b > 150) & (g < 0.5 * r))
     cells = ExtractSelection(Input=pick_src)
     cells.UpdatePipeline()
     ncells = cells.GetDataInformation().GetNumberOfCells()
@@ -169,7 +205,7 @@ def picks(rep_type):
     Delete(cells)
     Delete(points)
     Delete(v)
-    return ncells, npoints, ids
+    return ncells, npoints, ids, highlight
 
 
 tube_picks = picks("Streamtubes")
@@ -179,6 +215,12 @@ betest.check(tube_picks[0] == 1 and tube_picks[2] == (2.0, 2.0),
              "cell picking over the middle tube: %s" % (tube_picks,))
 betest.check(tube_picks[1] > 0 and tube_picks[1] == line_picks[1],
              "point picking: %d points on tubes, %d on lines" % (tube_picks[1], line_picks[1]))
+# The highlight hides inside the tubes unless drawn as wider tubes (README, known
+# limitations); with that route the selected tube (9.5 x 0.6 units, about 28 px per unit)
+# shows in magenta.
+print("selection highlight: %.4f of the view on tubes, %.4f on lines" % (tube_picks[3], line_picks[3]),
+      flush=True)
+betest.check(tube_picks[3] > 0.02, "selection highlight on tubes covers %.4f of the view" % tube_picks[3])
 
 # --- non-line input keeps the Surface look; empty input draws nothing ---------------------
 v = scenes.make_view()
