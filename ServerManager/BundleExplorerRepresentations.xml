@@ -8,10 +8,12 @@
                          base_proxyname="SurfaceRepresentation">
       <Documentation short_help="Polylines drawn as shaded streamtubes.">
         ParaView's Surface representation with polylines drawn as streamtubes: a geometry
-        shader turns each line segment into a view-oriented triangle strip (and a sphere
-        where a strip alone would leave a gap), the fragment shader shades it as a round tube
-        with the view's lights, draws a black outline band and writes the depth of the round
-        surface, so tubes intersect each other and surfaces correctly. Coloring by arrays,
+        shader turns each line segment into a view-oriented quad, through which the fragment
+        shader ray-casts the segment's piece of tube (mitered at gentle joints, rounded by a
+        sphere at sharp joints and fiber ends, so there are no gaps or kinks from any view,
+        end-on included), shades it with the view's lights, draws a black outline band and
+        writes the depth of the round surface, so tubes intersect each other and surfaces
+        correctly. Coloring by arrays,
         lookup tables, opacity, picking and selection work as for Surface. Polygons and other
         cells keep the Surface look. Changing the streamtube properties re-executes no filter.
       </Documentation>

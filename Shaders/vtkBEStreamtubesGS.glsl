@@ -18,10 +18,10 @@
 //    surfaces meet exactly: no gap, kink or flip, from any direction, end-on included.
 //  - a sphere of radius beRadius at a polyline end (a round cap, also what a fiber seen end-on
 //    shows) and at a joint that turns by more than ~40 degrees, where the miter cut would
-//    grow long: there each cylinder is also cut square to itself and the sphere fills the
-//    outer wedge. Each piece keeps only its surface outside the others (cap spheres their
-//    outer half), so the union is the swept sphere along the polyline with no doubled layers
-//    (translucent tubes look right).
+//    grow long: there each cylinder is cut square to itself instead and the sphere fills the
+//    outer wedge: the union is the swept sphere along the polyline. Spheres keep only their
+//    surface outside the cylinders (caps their outer half); the two square-cut cylinders of a
+//    sharp joint overlap on the inside of the turn (an inner layer if translucent).
 // Four vertices per segment keep the geometry stage small (llvmpipe runs it on one thread).
 
 //VTK::PrimID::Dec
