@@ -53,7 +53,7 @@ bool beSphere(vec3 o, vec3 d, vec3 c, float r2, out float mu, out float rim2)
   vec3 beO = bePlaneVC - bePrimA.xyz; // the ray's origin, relative to p0
   // Neighbouring pieces overlap by this much at their shared planes: computed from different
   // end points, the two tests would otherwise both reject pixels exactly on the plane.
-  float beTol = 1e-3 * beRadius;
+  float beTol = 2e-2 * beRadius;
   // cylinder piece: the infinite cylinder's front hit, kept between the end planes
   float beOA = dot(beO, beAxis);
   float beDA = dot(beRay, beAxis);
@@ -64,12 +64,25 @@ bool beSphere(vec3 o, vec3 d, vec3 c, float r2, out float mu, out float rim2)
   float beDist2 = max(dot(beWp, beWp) - beB * beB / beA, 0.0); // ray to axis, squared
   float beRimSmooth = sqrt(beDist2 / beR2); // continuous across pieces: for fwidth
   float beMu = (-beB - sqrt(max(beA * (beR2 - beDist2), 0.0))) / beA;
-  float beH = beOA + beMu * beDA; // hit's position along the axis
-  vec3 beN = (beWp + beMu * beDp) / beRadius;
   vec3 beHitRel = beO + beMu * beRay;
-  bool beMiss = beDist2 > beR2 || beA < 1e-8 || dot(beHitRel, beMiter0) < -beTol ||
-    dot(beHitRel - bePrimB.w * beAxis, beMiter1) > beTol ||
-    ((beFlags & 4) != 0 && beH < -beTol) || ((beFlags & 8) != 0 && beH > bePrimB.w + beTol);
+  // The piece's end planes: the joint's miter plane (normal = the vertex tangent, shared by
+  // both pieces at the joint), or at a sharp joint the plane square to this segment (the
+  // miter plane there would run nearly along the tube and cut a notch into it).
+  vec3 beEnd0 = (beFlags & 4) != 0 ? beAxis : beMiter0;
+  vec3 beEnd1 = (beFlags & 8) != 0 ? beAxis : beMiter1;
+  // Signed distances of the hit from them (>= 0 inside the piece). Their ratio beF runs from
+  // 0 on the first plane to 1 on the second; the pieces at a joint share that plane, so
+  // anything interpolated with beF is continuous across it.
+  float beD0 = dot(beHitRel, beEnd0);
+  float beD1 = -dot(beHitRel - bePrimB.w * beAxis, beEnd1);
+  float beF = clamp(beD0 / max(beD0 + beD1, 1e-20), 0.0, 1.0);
+  // The normal: from the axis to the hit, with its component along the tangent interpolated
+  // between the end planes' normals removed. On a shared miter plane (the bisector) both
+  // pieces then give the same normal, so shading has no crease at joints.
+  vec3 beTan = normalize(mix(beEnd0, beEnd1, beF));
+  vec3 beN = beWp + beMu * beDp;
+  beN = normalize(beN - dot(beN, beTan) * beTan + 1e-12 * beWp);
+  bool beMiss = beDist2 > beR2 || beA < 1e-8 || beD0 < -beTol || beD1 < -beTol;
   float beRim = beRimSmooth;
   if (beMiss)
   {
@@ -98,6 +111,8 @@ bool beSphere(vec3 o, vec3 d, vec3 c, float r2, out float mu, out float rim2)
       beRim = sqrt(clamp(rim2, 0.0, 1.0));
       beN = h / beRadius;
       beHitRel = h + c;
+      beF = atStart ? 0.0 : 1.0;
+      beTan = atStart ? beEnd0 : beEnd1;
     }
     beMiss = beMu > 1e29;
   }
@@ -117,11 +132,10 @@ bool beSphere(vec3 o, vec3 d, vec3 c, float r2, out float mu, out float rim2)
 //BE::Color
 #if BE_COLOR_CODING != 0
   {
-    // position along the segment, for per-vertex values
-    float beAlong = clamp(dot(beHitRel, beAxis) / bePrimB.w, 0.0, 1.0);
+    float beAlong = beF; // 0 on the first joint's plane, 1 on the second's
     vec3 beColor = beNanColor;
 #if BE_COLOR_CODING == 1
-    beColor = abs(normalize(beTangentVCMC * mix(beMiter0, beMiter1, beAlong)));
+    beColor = abs(normalize(beTangentVCMC * beTan));
 #elif BE_COLOR_CODING == 2 && defined(BE_VALUES)
     float v = mix(beValues.x, beValues.z, beAlong);
     if ((beHasValues & 1) != 0 && v > -1e19)
