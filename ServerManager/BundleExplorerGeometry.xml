@@ -13,7 +13,7 @@
         the smoothed surface may not enter. One outward-oriented triangle surface with point
         Normals per bundle (cell array BundleArrayName) and connected component; cell arrays
         Bundle and HullId, field arrays HullVolume, RasterizedFiberVolume, VoxelSize and
-        FiberRadius. Editing: select fibers and Extract Selection (or Threshold on SeedId)
+        FiberRadius, SparseGridBytes (memory the sparse grids held at their largest). Editing: select fibers and Extract Selection (or Threshold on SeedId)
         and apply Fiber Hull to the result; the hull follows the selection.
       </Documentation>
       <InputProperty name="Input" command="SetInputConnection">

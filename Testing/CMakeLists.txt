@@ -37,6 +37,8 @@ target_link_libraries(beUnitTests PRIVATE beCore GTest::gtest_main)
 if(TARGET beGeometry)
   target_sources(beUnitTests PRIVATE Unit/TestFiberHull.cpp Unit/TestSurfaceDistance.cpp Unit/TestBundleIntersection.cpp)
   target_link_libraries(beUnitTests PRIVATE beGeometry)
+  # The same independent checks for the pvpython tests' meshes (BE_MESH_CHECK).
+  add_executable(mesh_check Unit/mesh_check.cpp)
 endif()
 target_compile_definitions(beUnitTests PRIVATE
   BE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/Data"

@@ -16,6 +16,7 @@ set(be_env
   "BE_OUTPUT_DIR=${be_out}"
   "BE_XML_DIR=${PROJECT_SOURCE_DIR}/ServerManager"
   "PYTHONPATH=${be_py}"
+  "BE_MESH_CHECK=$<$<TARGET_EXISTS:mesh_check>:$<TARGET_FILE:mesh_check>>"
   "OMPI_ALLOW_RUN_AS_ROOT=1"
   "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
   "OMPI_MCA_rmaps_base_oversubscribe=1")
@@ -49,7 +50,7 @@ foreach(t plugin_proxies io_nibabel writers bad_input sh_dipy tracking hardi_mod
 endforeach()
 
 # --- pvpython: hull, distance coloring, bundle intersection (beGeometry) ----------------------
-foreach(t hull hull_editing distance intersection)
+foreach(t hull hull_editing hull_inputs distance intersection)
   be_add_pvpython(pvpython_${t} pvpython 400 test_${t}.py)
 endforeach()
 

@@ -155,6 +155,7 @@ int vtkBEFiberHull::RequestData(
   AddScalar(output->GetFieldData(), "RasterizedFiberVolume", r.fiberVolume);
   AddScalar(output->GetFieldData(), "VoxelSize", r.voxelSize);
   AddScalar(output->GetFieldData(), "FiberRadius", r.fiberRadius);
+  AddScalar(output->GetFieldData(), "SparseGridBytes", static_cast<double>(r.peakGridBytes));
   this->UpdateProgress(1.0);
   return 1;
 }

@@ -97,7 +97,19 @@ def volume(pd):
 
 
 def enclosed(points, surface, tolerance=1e-6):
-    """Boolean per point: inside the closed surface (vtkSelectEnclosedPoints, ray casting)."""
+    """Boolean per point: inside the closed surface. Ray parity in the unit tests' independent
+    checker (the mesh_check tool, BE_MESH_CHECK) when it is built; vtkSelectEnclosedPoints
+    otherwise, which votes over random rays and, on identical hulls, flagged a different 0.5-2%
+    of deep-inside fiber points from run to run."""
+    import os
+    import tempfile
+    if os.environ.get("BE_MESH_CHECK") and os.path.exists(os.environ["BE_MESH_CHECK"]):
+        fd, scratch = tempfile.mkstemp(suffix=".bin")
+        os.close(fd)
+        r = mesh_check(surface, scratch, np.asarray(points, float), 0.0)
+        inside = np.ones(len(points), bool)
+        inside[np.array(r["outside"], dtype=np.int64)] = False
+        return inside
     from vtkmodules.vtkFiltersModeling import vtkSelectEnclosedPoints
     pd = vtkPolyData()
     p = vtkPoints()
@@ -149,3 +161,35 @@ def brute_distance(points, pts, tris):
 def fiber_points(pd):
     """Points of a fiber dataset as an (n,3) array."""
     return vtk_to_numpy(pd.GetPoints().GetData()).astype(float)
+
+
+def mesh_check(pd, scratch, points=None, tolerance=0.0):
+    """The unit tests' independent checker (Testing/Unit/MeshChecks.h, as the mesh_check tool
+    named by BE_MESH_CHECK) on a triangle polydata: dict with edges, not_two, same_direction,
+    nonmanifold_vertices, self_intersections, volume, and with points, "outside": the indices
+    of the points neither inside (ray parity) nor within tolerance (brute force) of the mesh.
+    None when the tool is not built."""
+    import json
+    import os
+    import subprocess
+    tool = os.environ.get("BE_MESH_CHECK", "")
+    if not tool or not os.path.exists(tool):
+        return None
+    pts, tris = triangles(pd)
+    with open(scratch, "wb") as f:
+        np.array([len(pts), len(tris)], "<i8").tofile(f)
+        np.ascontiguousarray(pts, "<f8").tofile(f)
+        np.ascontiguousarray(tris, "<i8").tofile(f)
+    cmd = [tool, scratch]
+    if points is not None:
+        with open(scratch + ".pts", "wb") as f:
+            np.array([len(points)], "<i8").tofile(f)
+            np.ascontiguousarray(points, "<f8").tofile(f)
+        cmd += [scratch + ".pts", repr(float(tolerance))]
+    r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    os.remove(scratch)
+    if points is not None:
+        os.remove(scratch + ".pts")
+    if r.returncode != 0:
+        raise RuntimeError("mesh_check failed: " + r.stderr)
+    return json.loads(r.stdout)

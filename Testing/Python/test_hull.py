@@ -2,11 +2,13 @@
 
 One closed (every edge shared by exactly two triangles), consistently and outward oriented hull
 with unit point normals per bundle; >= 99.5% of each bundle's fiber points inside its hull
-(vtkSelectEnclosedPoints) or within half a voxel of it (vtkImplicitPolyDataDistance); hull
+(ray parity, geometry_checks.enclosed) or within half a voxel of it (vtkImplicitPolyDataDistance); hull
 volume (vtkMassProperties) / rasterized fiber volume <= 1.6; fibers poke through a strongly
 smoothed hull only with KeepOutsideFibers off; bad input gives an error and an empty output.
-(Self-intersections are checked by the unit tests' independent triangle-triangle test.)
+Self-intersections and non-manifold vertices: the unit tests' independent checker (mesh_check).
 """
+import os
+
 import numpy as np
 
 import betest
@@ -69,6 +71,12 @@ for h in (0, 1):
     betest.check(same == 0, "hull %d: %d inconsistently oriented edges" % (h, same))
     betest.check(vol > 0, "hull %d is not oriented outward" % h)
     betest.check(frac >= 0.995, "hull %d: only %.4f of its fiber points inside" % (h, frac))
+    mc = gc.mesh_check(m, os.path.join(betest.OUTPUT, "test_hull_mesh.bin"))
+    if betest.check(mc is not None, "the mesh_check tool (BE_MESH_CHECK) is missing"):
+        print("hull %d: %d self-intersecting triangle pairs, %d non-manifold vertices"
+              % (h, mc["self_intersections"], mc["nonmanifold_vertices"]), flush=True)
+        betest.check(mc["self_intersections"] == 0, "hull %d intersects itself" % h)
+        betest.check(mc["nonmanifold_vertices"] == 0, "hull %d has non-manifold vertices" % h)
 betest.check(abs(total / fd.GetArray("HullVolume").GetValue(0) - 1) < 1e-3,
              "HullVolume %.1f disagrees with vtkMassProperties %.1f" % (fd.GetArray("HullVolume").GetValue(0), total))
 

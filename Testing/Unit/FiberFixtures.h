@@ -92,6 +92,56 @@ inline Fibers tube(const std::array<double, 3>& centre, const std::array<double,
   return f;
 }
 
+/// n fibers following a curve c(s) (s in [0, length], points step apart) through a disc of
+/// the given radius in the curve's normal plane (a parallel-transported frame), so the bundle
+/// bends and twists with the curve; wobble as in tube().
+template <typename Curve>
+Fibers curved(Curve c, double radius, int n, double length, double step, unsigned seed = 1, double wobble = 0.0,
+  int32_t label = 0)
+{
+  using A = std::array<double, 3>;
+  auto sub = [](const A& a, const A& b) { return A{ a[0] - b[0], a[1] - b[1], a[2] - b[2] }; };
+  auto unit = [](A a) {
+    const double l = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+    return A{ a[0] / l, a[1] / l, a[2] / l };
+  };
+  auto cross = [](const A& a, const A& b) {
+    return A{ a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0] };
+  };
+  const int m = int(std::floor(length / step)) + 1;
+  std::vector<A> pos(m), u(m), v(m);
+  for (int k = 0; k < m; ++k) {
+    pos[k] = c(k * step);
+  }
+  A t = unit(sub(c(1e-3), c(0)));
+  A a = std::abs(t[0]) < 0.9 ? A{ 1, 0, 0 } : A{ 0, 1, 0 };
+  u[0] = unit(cross(t, a));
+  for (int k = 0; k < m; ++k) {
+    const A tk = unit(sub(c(k * step + 1e-3), c(k * step - 1e-3)));
+    if (k > 0) { // parallel transport: remove the tangent component of the previous u
+      const double d = u[k - 1][0] * tk[0] + u[k - 1][1] * tk[1] + u[k - 1][2] * tk[2];
+      u[k] = unit(A{ u[k - 1][0] - d * tk[0], u[k - 1][1] - d * tk[1], u[k - 1][2] - d * tk[2] });
+    }
+    v[k] = cross(tk, u[k]);
+  }
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(0, 1);
+  Fibers f;
+  for (int i = 0; i < n; ++i) {
+    const double r = radius * std::sqrt(U(rng)), th = 2 * M_PI * U(rng), ph = 2 * M_PI * U(rng);
+    std::vector<float> fiber;
+    for (int k = 0; k < m; ++k) {
+      const double w = wobble * std::sin(k * step / 7.0 + ph);
+      const double x = r * std::cos(th) + w, y = r * std::sin(th);
+      for (int q = 0; q < 3; ++q) {
+        fiber.push_back(float(pos[k][q] + x * u[k][q] + y * v[k][q]));
+      }
+    }
+    f.add(fiber, label);
+  }
+  return f;
+}
+
 inline void append(Fibers& to, const Fibers& from)
 {
   for (size_t i = 0; i + 1 < from.offsets.size(); ++i) {

@@ -13,6 +13,7 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <tuple>
 #include <unordered_map>
 
 namespace {
@@ -259,6 +260,68 @@ TEST(FiberHull, MarchingTetrahedraFallbackIsClosedManifold)
   EXPECT_NEAR(r.hullVolume / dual.hullVolume, 1.0, 0.03);
 }
 
+TEST(FiberHull, CurvedAndTwistedBundles)
+{
+  // Not the straight phantom bundles: a U-shaped arc (180 degrees, radius 25 mm) and a helix
+  // (radius 15 mm, pitch 30 mm), both with wobbling fibers, in one labelled set; then each
+  // with a shrinking smoother, constraint off and on.
+  Fibers f = fixtures::curved(
+    [](double s) { return std::array<double, 3>{ 25 * std::cos(s / 25), 25 * std::sin(s / 25), 0.0 }; }, 4, 150,
+    M_PI * 25, 0.8, 21, 0.6, 0);
+  const double L = std::sqrt(15.0 * 15.0 * 4 * M_PI * M_PI + 30.0 * 30.0); // one turn
+  fixtures::append(f, fixtures::curved(
+                        [&](double s) {
+                          const double t = 2 * M_PI * s / L;
+                          return std::array<double, 3>{ 15 * std::cos(t) + 70, 15 * std::sin(t), 30 * t / (2 * M_PI) };
+                        },
+                        3.5, 150, 1.5 * L, 0.8, 22, 0.6, 1));
+  const be::FiberHullResult r = be::computeFiberHull(f.view(), be::FiberHullParams(), f.labels.data());
+  ASSERT_EQ(r.numComponents, 2);
+  for (int k = 0; k < 2; ++k) {
+    const meshcheck::Mesh m = component(r, k);
+    int label = -1;
+    for (size_t t = 0; t < r.mesh.numTriangles(); ++t) {
+      if (r.triangleComponent[t] == k) {
+        label = r.triangleBundle[t];
+        break;
+      }
+    }
+    expectClosedManifold(m, label ? "helix" : "arc");
+    const double frac = insideFraction(f, label, { m }, 0.5 * r.voxelSize);
+    const double ratio = meshcheck::signedVolume(m) / bruteFiberVolume(f, label, r.voxelSize, r.fiberRadius);
+    std::printf("%s: %zu triangles, voxel %.3f, inside-or-within-half-voxel %.5f, volume ratio %.3f\n",
+      label ? "helix" : "arc", m.t.size(), r.voxelSize, frac, ratio);
+    EXPECT_GE(frac, 0.995);
+    EXPECT_LE(ratio, 1.6);
+    EXPECT_GE(ratio, 1.0);
+  }
+  be::FiberHullParams p;
+  p.smoothing = be::FiberHullParams::Smoothing::Laplacian;
+  p.smoothingIterations = 60;
+  p.smoothingStrength = 0.7;
+  p.closingSteps = 1;
+  for (int keep = 0; keep < 2; ++keep) {
+    p.keepOutsideFibers = keep == 1;
+    const be::FiberHullResult q = be::computeFiberHull(f.view(), p, f.labels.data());
+    std::vector<meshcheck::Mesh> all;
+    for (int k = 0; k < q.numComponents; ++k) {
+      all.push_back(component(q, k));
+      if (keep) {
+        expectClosedManifold(all.back(), "constrained curved hull");
+      }
+    }
+    size_t outside = 0;
+    insideFraction(f, -1, all, 0, &outside);
+    std::printf("curved bundles, Laplacian x60, KeepOutsideFibers %d: %zu of %zu fiber points outside\n", keep, outside,
+      f.numPoints());
+    if (keep) {
+      EXPECT_EQ(outside, 0u);
+    } else {
+      EXPECT_GT(outside, f.numPoints() / 100);
+    }
+  }
+}
+
 TEST(FiberHull, SplitFibersGiveOneHullPerComponent)
 {
   Fibers f = fixtures::tube({ 0, 0, 0 }, { 1, 0, 0 }, 4, 80, 40, 0.5, 1);
@@ -334,23 +397,54 @@ TEST(FiberHull, CavitiesAreFilled)
 
 TEST(FiberHull, MemoryFollowsTheBundleNotTheBoundingBox)
 {
-  // An oblique bundle across a 200 mm box, and the same twice as long.
-  auto run = [](double len) {
-    const double s = 1 / std::sqrt(3.0);
-    const Fibers f = fixtures::tube({ 0, 0, 0 }, { s, s, s }, 4, 200, len, 1.0, 3);
-    be::FiberHullParams p;
-    p.voxelSize = 0.5;
+  // Measured as the bytes OpenVDB's trees hold at their largest (Tree::memUsage), compared
+  // with what one dense float image of the bounding box would take.
+  be::FiberHullParams p;
+  p.voxelSize = 0.5;
+  auto measure = [&](const Fibers& f, const char* what) {
     const be::FiberHullResult r = be::computeFiberHull(f.view(), p);
-    const double side = len * s + 10;
-    const double bboxVoxels = std::pow(side / p.voxelSize, 3);
-    std::printf("oblique bundle %.0f mm: %zu active voxels, bounding box %.3g voxels (%.4f)\n", len, r.activeVoxels,
-      bboxVoxels, r.activeVoxels / bboxVoxels);
-    return std::make_pair(double(r.activeVoxels), bboxVoxels);
+    float lo[3] = { 1e30f, 1e30f, 1e30f }, hi[3] = { -1e30f, -1e30f, -1e30f };
+    for (size_t i = 0; i < f.numPoints(); ++i) {
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = std::min(lo[a], f.points[3 * i + a]);
+        hi[a] = std::max(hi[a], f.points[3 * i + a]);
+      }
+    }
+    double box = 1;
+    for (int a = 0; a < 3; ++a) {
+      box *= (hi[a] - lo[a] + 10) / p.voxelSize;
+    }
+    double area = 0;
+    for (size_t t = 0; t < r.mesh.numTriangles(); ++t) {
+      const float* P = r.mesh.points.data();
+      const int64_t* i = &r.mesh.triangles[3 * t];
+      const V3 a{ P[3 * i[0]], P[3 * i[0] + 1], P[3 * i[0] + 2] }, b{ P[3 * i[1]], P[3 * i[1] + 1], P[3 * i[1] + 2] },
+        c{ P[3 * i[2]], P[3 * i[2] + 1], P[3 * i[2] + 2] };
+      area += 0.5 * meshcheck::norm(meshcheck::cross(meshcheck::sub(b, a), meshcheck::sub(c, a)));
+    }
+    std::printf("%-34s hull area %8.0f mm2, sparse grids %7.2f MB (%zu active voxels), dense float box %8.1f MB\n",
+      what, area, r.peakGridBytes / 1e6, r.activeVoxels, 4 * box / 1e6);
+    EXPECT_GT(r.peakGridBytes, 0u);
+    return std::make_tuple(double(r.peakGridBytes), area, 4 * box);
   };
-  const auto a = run(170), b = run(340);
-  EXPECT_LT(a.first / a.second, 0.06);
-  EXPECT_LT(b.first / b.second, 0.02);
-  EXPECT_LT(b.first / a.first, 2.2); // linear in the length (the bundle), not cubic (the box)
+  // An oblique bundle across the box, and the same twice as long: surface x2, box x8.
+  const double s = 1 / std::sqrt(3.0);
+  const auto a = measure(fixtures::tube({ 0, 0, 0 }, { s, s, s }, 4, 200, 170, 1.0, 3), "oblique bundle 170 mm");
+  const auto b = measure(fixtures::tube({ 0, 0, 0 }, { s, s, s }, 4, 200, 340, 1.0, 3), "oblique bundle 340 mm");
+  EXPECT_LT(std::get<0>(a) / std::get<2>(a), 0.5);
+  EXPECT_LT(std::get<0>(b) / std::get<2>(b), 0.15);
+  const double growth = std::get<0>(b) / std::get<0>(a), surfaceGrowth = std::get<1>(b) / std::get<1>(a);
+  EXPECT_LT(growth, 1.15 * surfaceGrowth); // with the surface (x2), not the box (x8); below
+  EXPECT_GT(growth, 0.6 * surfaceGrowth);   // it by the grids' fixed part (partly filled leaves)
+  // Two short bundles 30 mm apart and 300 mm apart: the same surface, a box 10x longer.
+  Fibers near = fixtures::tube({ 0, 0, 0 }, { 1, 0, 0 }, 3, 100, 20, 0.5, 5);
+  fixtures::append(near, fixtures::tube({ 0, 30, 0 }, { 1, 0, 0 }, 3, 100, 20, 0.5, 6));
+  Fibers far = fixtures::tube({ 0, 0, 0 }, { 1, 0, 0 }, 3, 100, 20, 0.5, 5);
+  fixtures::append(far, fixtures::tube({ 0, 300, 0 }, { 1, 0, 0 }, 3, 100, 20, 0.5, 6));
+  const auto n = measure(near, "two bundles 30 mm apart");
+  const auto fa = measure(far, "two bundles 300 mm apart");
+  EXPECT_NEAR(std::get<1>(fa) / std::get<1>(n), 1.0, 0.01);
+  EXPECT_NEAR(std::get<0>(fa) / std::get<0>(n), 1.0, 0.15); // box x9, memory the same
 }
 
 TEST(FiberHull, BadInput)

@@ -294,6 +294,7 @@ FiberHullResult computeFiberHull(
     anyFinite = true;
     res.fiberVolume += vol.fiberVolume;
     res.activeVoxels = std::max(res.activeVoxels, vol.activeVoxels);
+    res.peakGridBytes = std::max(res.peakGridBytes, vol.peakGridBytes);
     range(0.55, 0.65);
     TriangleMesh m;
     bool fellBack = true;

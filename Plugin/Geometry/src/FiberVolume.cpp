@@ -395,6 +395,7 @@ FiberVolume rasterizeFibers(const FiberView& fibers, const std::vector<int64_t>&
       insideCount += in;
     });
   }
+  out.peakGridBytes = size_t(packed->memUsage() + ftree->memUsage());
   packed.reset();
   out.fiberVolume = double(insideCount.load()) * h * h * h;
   out.fiberSdf = openvdb::FloatGrid::create(ftree);
@@ -413,6 +414,7 @@ FiberVolume rasterizeFibers(const FiberView& fibers, const std::vector<int64_t>&
       psi = openvdb::tools::sdfToSdf(*psi, float(-c * h));
       clampLevelSet(*psi, bg);
     }
+    out.peakGridBytes = std::max(out.peakGridBytes, size_t(out.fiberSdf->memUsage() + psi->memUsage()));
     // United with the tubes: the hull contains the rasterized fibers by construction.
     openvdb::tree::LeafManager<openvdb::FloatTree> mgr(psi->tree());
     mgr.foreach([&](openvdb::FloatTree::LeafNodeType& leaf, size_t) {

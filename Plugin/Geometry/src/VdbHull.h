@@ -24,6 +24,10 @@ struct FiberVolume {
   double radius = 0;
   double fiberVolume = 0; ///< mm^3: voxels with fiberSdf < 0
   size_t activeVoxels = 0;
+  /// Bytes held by the sparse grids (OpenVDB memUsage) at their largest, summed over the
+  /// grids alive at the same time (the packed band with the distance grid it becomes, the
+  /// distance grid with the closed one).
+  size_t peakGridBytes = 0;
 };
 
 /// Validated, resolved parameters (voxel size and radius filled in). Throws GeometryError.

@@ -54,6 +54,9 @@ struct FiberHullResult {
   double fiberVolume = 0;
   double hullVolume = 0;
   size_t activeVoxels = 0; ///< largest active voxel count of the sparse grids (memory indicator)
+  /// Bytes the sparse grids held at their largest (OpenVDB's own count of its tree memory;
+  /// the surface and the fibers' buffers come on top).
+  size_t peakGridBytes = 0;
   std::vector<std::string> warnings;
 };
 

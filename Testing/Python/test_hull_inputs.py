@@ -1,0 +1,213 @@
+"""pvpython: Fiber Hull on inputs other than the straight crossing bundles, every criterion of
+the issue checked on each:
+
+ (a) the HARDIPhantom's ground-truth fibers (port 1) in the Fanning and Kissing configurations;
+ (b) curved fibers (a U-shaped arc and a helix, two bundles) written by nibabel as a .trk with
+     an oblique voxel-to-RAS affine and read back by the TractogramReader: the hull must
+     enclose nibabel's own RAS-mm coordinates (the hull is in the fibers' world space);
+ (c) Fiber Tracking output on the noisy phantom (HARDI Model peaks, SNR 30).
+
+Per hull (HullId): every edge shared by exactly two triangles, once in each direction; no
+non-manifold vertex; no self-intersecting triangle pair (the unit tests' independent checker,
+the mesh_check tool); positive volume (outward); unit point normals agreeing with the faces;
+>= 99.5% of its bundle's fiber points inside (vtkSelectEnclosedPoints) or within half a voxel
+(vtkImplicitPolyDataDistance); hull / rasterized fiber volume <= 1.6. Finally one hull is
+rendered with its fibers (Surface representation) to BE_OUTPUT_DIR/hull_inputs_render.png,
+which must show both the hull's and the fibers' colors.
+"""
+import os
+
+import numpy as np
+
+import betest
+import geometry_checks as gc
+import tracking_pipeline
+from paraview import servermanager
+from paraview.simple import *
+from vtkmodules.util.numpy_support import vtk_to_numpy
+
+betest.load_plugin(globals())
+OUT = os.path.join(betest.OUTPUT, "hull_inputs")
+os.makedirs(OUT, exist_ok=True)
+if not os.environ.get("BE_MESH_CHECK"):
+    betest.fail("BE_MESH_CHECK does not name the mesh_check tool (self-intersections cannot be checked)")
+
+
+def point_labels(fibers, array):
+    """Per fiber point, the value of a cell array (0 everywhere without it)."""
+    n = fibers.GetNumberOfPoints()
+    arr = fibers.GetCellData().GetArray(array) if array else None
+    lab = np.zeros(n, int)
+    if arr is None:
+        return lab
+    cell = vtk_to_numpy(arr).astype(int)
+    off = vtk_to_numpy(fibers.GetLines().GetOffsetsArray())
+    conn = vtk_to_numpy(fibers.GetLines().GetConnectivityArray())
+    for c in range(len(off) - 1):
+        lab[conn[off[c]:off[c + 1]]] = cell[c]
+    return lab
+
+
+def check_hull(tag, fiber_source, points=None, labels=None, bundle_array="Bundle", expect_hulls=None, fibers=None,
+               **props):
+    """Runs Fiber Hull on fiber_source and checks every criterion; points/labels: the fiber
+    points (and their bundle) to test for enclosure, by default the source's own."""
+    hull = FiberHull(Input=fiber_source, BundleArrayName=bundle_array, **props)
+    pd = betest.fetch(hull)
+    if not betest.check(pd is not None and pd.GetNumberOfCells() > 100, "%s: no hull" % tag):
+        return hull
+    if fibers is None:
+        fibers = betest.fetch(fiber_source)
+    if points is None:
+        points = gc.fiber_points(fibers)
+        labels = point_labels(fibers, bundle_array)
+    fd = pd.GetFieldData()
+    voxel = fd.GetArray("VoxelSize").GetValue(0)
+    ratio = fd.GetArray("HullVolume").GetValue(0) / fd.GetArray("RasterizedFiberVolume").GetValue(0)
+    hull_id = vtk_to_numpy(pd.GetCellData().GetArray("HullId"))
+    hull_bundle = vtk_to_numpy(pd.GetCellData().GetArray("Bundle"))
+    ids = sorted(set(hull_id.tolist()))
+    print("%s: %d fibers, %d hulls, %d triangles, voxel %.3f mm, hull/rasterized volume %.3f, sparse grids %.1f MB"
+          % (tag, fibers.GetNumberOfCells(), len(ids), pd.GetNumberOfCells(), voxel, ratio,
+             fd.GetArray("SparseGridBytes").GetValue(0) / 1e6), flush=True)
+    betest.check(ratio <= 1.6, "%s: hull volume / rasterized fiber volume %.3f > 1.6" % (tag, ratio))
+    if expect_hulls is not None:
+        betest.check(len(ids) == expect_hulls, "%s: %d hulls, expected %d" % (tag, len(ids), expect_hulls))
+    normals = vtk_to_numpy(pd.GetPointData().GetNormals()).astype(float)
+    betest.check(np.allclose(np.linalg.norm(normals, axis=1), 1, atol=1e-4), "%s: point normals are not unit" % tag)
+    pts, tris = gc.triangles(pd)
+    fn = np.cross(pts[tris[:, 1]] - pts[tris[:, 0]], pts[tris[:, 2]] - pts[tris[:, 0]])
+    acc = np.zeros_like(pts)
+    for k in range(3):
+        np.add.at(acc, tris[:, k], fn)
+    agree = ((acc * normals).sum(1) > 0).mean()
+    betest.check(agree >= 0.999, "%s: point normals disagree with the faces at %.4f of the points" % (tag, 1 - agree))
+    # Enclosure per bundle: its points inside the union of its hulls (ray parity), or within
+    # half a voxel of one (brute-force distance). (vtkSelectEnclosedPoints, tried first, votes
+    # over random rays and flagged different deep-inside points on identical hulls per run.)
+    for b in sorted(set(hull_bundle.tolist())):
+        p = points[labels == b]
+        out = None
+        for h in ids:
+            if int(hull_bundle[hull_id == h][0]) != b:
+                continue
+            r = gc.mesh_check(gc.submesh(pd, "HullId", h), os.path.join(OUT, "mesh.bin"), p, 0.5 * voxel)
+            if r is None:
+                break
+            o = set(r["outside"])
+            out = o if out is None else out & o
+        if out is None:
+            betest.fail("%s: the mesh_check tool is missing" % tag)
+            continue
+        frac = 1 - len(out) / len(p)
+        print("  bundle %d: %d fiber points, %.5f inside or within half a voxel" % (b, len(p), frac), flush=True)
+        betest.check(frac >= 0.995, "%s bundle %d: only %.4f of the fiber points inside" % (tag, b, frac))
+    for h in ids:
+        m = gc.submesh(pd, "HullId", h)
+        r = gc.mesh_check(m, os.path.join(OUT, "mesh.bin"))
+        if r is None:
+            betest.fail("%s: the mesh_check tool is missing" % tag)
+            continue
+        print("  hull %d: %d edges, %d not shared by two triangles, %d misoriented, %d non-manifold vertices, "
+              "%d self-intersecting pairs, volume %.0f mm3" % (h, r["edges"], r["not_two"], r["same_direction"],
+              r["nonmanifold_vertices"], r["self_intersections"], r["volume"]), flush=True)
+        for key, what in (("not_two", "edges not shared by exactly two triangles"),
+                          ("same_direction", "inconsistently oriented edges"),
+                          ("nonmanifold_vertices", "non-manifold vertices"),
+                          ("self_intersections", "self-intersecting triangle pairs")):
+            betest.check(r[key] == 0, "%s hull %d: %d %s" % (tag, h, r[key], what))
+        betest.check(r["volume"] > 0, "%s hull %d is not oriented outward" % (tag, h))
+    return hull
+
+
+# --- (a) phantom ground truth: fanning and kissing --------------------------------------------
+for conf in ("Fanning", "Kissing"):
+    ph = HARDIPhantom(Configuration=conf)
+    check_hull("phantom %s" % conf, OutputPort(ph, 1), expect_hulls=2, fibers=servermanager.Fetch(ph, idx=1))
+
+# --- (b) curved bundles written by nibabel as .trk ----------------------------------------------
+import nibabel as nib
+from nibabel.streamlines import Tractogram, TrkFile
+
+rng = np.random.default_rng(5)
+
+
+def bundle(curve, length, radius, n, step=0.7):
+    s = np.arange(0, length, step)
+    c = curve(s)
+    t = np.gradient(c, axis=0)
+    t /= np.linalg.norm(t, axis=1)[:, None]
+    u = np.cross(t, [0.3, 0.2, 0.93])
+    u /= np.linalg.norm(u, axis=1)[:, None]
+    v = np.cross(t, u)
+    out = []
+    for _ in range(n):
+        r, th, ph = radius * np.sqrt(rng.uniform()), rng.uniform(0, 2 * np.pi), rng.uniform(0, 2 * np.pi)
+        w = 0.5 * np.sin(s / 6.0 + ph)
+        out.append((c + (r * np.cos(th) + w)[:, None] * u + r * np.sin(th) * v).astype(np.float32))
+    return out
+
+
+arc = bundle(lambda s: np.stack([20 * np.cos(s / 20), 20 * np.sin(s / 20), 0 * s], 1), np.pi * 20, 3.5, 120)
+L = np.hypot(2 * np.pi * 12, 25)
+helix = bundle(lambda s: np.stack([12 * np.cos(2 * np.pi * s / L) + 55, 12 * np.sin(2 * np.pi * s / L),
+                                   25 * s / L], 1), 1.3 * L, 3.0, 120)
+streamlines = arc + helix
+affine = np.array([[0.0, -1.25, 0.1, 40.0], [1.2, 0.0, 0.0, -30.0], [0.0, 0.1, 1.5, 10.0], [0, 0, 0, 1]])
+trk = os.path.join(OUT, "curved.trk")
+header = {"dimensions": (120, 100, 60), "voxel_sizes": (1.2, 1.25, 1.5), "voxel_to_rasmm": affine}
+tg = Tractogram(streamlines, data_per_streamline={"Bundle": np.repeat([[0.0], [1.0]], [len(arc), len(helix)], 0)},
+                affine_to_rasmm=np.eye(4))
+TrkFile(tg, header=header).save(trk)
+ref = nib.streamlines.load(trk)  # nibabel's own reading, in RAS mm
+ref_points = np.concatenate(list(ref.streamlines)).astype(float)
+ref_labels = np.concatenate([np.full(len(s), int(b)) for s, b in
+                             zip(ref.streamlines, ref.tractogram.data_per_streamline["Bundle"][:, 0])])
+reader = TractogramReader(FileNames=[trk])
+rd = betest.fetch(reader)
+print("nibabel .trk: %d streamlines, %d points (reader: %d cells, %d points, cell arrays %s)"
+      % (len(ref.streamlines), len(ref_points), rd.GetNumberOfCells(), rd.GetNumberOfPoints(),
+         [rd.GetCellData().GetArrayName(i) for i in range(rd.GetCellData().GetNumberOfArrays())]), flush=True)
+bundle_array = "Bundle" if rd.GetCellData().GetArray("Bundle") else ""
+betest.check(bundle_array == "Bundle", "the .trk's Bundle property did not arrive as a cell array")
+curved_hull = check_hull("nibabel .trk (arc + helix)", reader, points=ref_points,
+                         labels=ref_labels if bundle_array else np.zeros(len(ref_points), int),
+                         bundle_array=bundle_array, expect_hulls=2)
+
+# --- (c) tracking output on the noisy phantom ----------------------------------------------------
+ph, tr = tracking_pipeline.make(globals(), truth=False, snr=30)
+tracked_hull = check_hull("Fiber Tracking output", tr, bundle_array="")
+
+# --- render the curved hull with its fibers and look at it --------------------------------------
+view = CreateView("RenderView")
+view.ViewSize = [800, 600]
+view.OrientationAxesVisibility = 0
+view.Background = [1.0, 1.0, 1.0]
+try:
+    view.UseColorPaletteForBackground = 0
+except AttributeError:
+    pass
+fib = Show(reader, view)
+fib.ColorArrayName = ["POINTS", ""]
+fib.AmbientColor = fib.DiffuseColor = [0.85, 0.1, 0.1]
+hs = Show(curved_hull, view)
+hs.Representation = "Surface"
+hs.ColorArrayName = ["POINTS", ""]
+hs.AmbientColor = hs.DiffuseColor = [0.2, 0.45, 0.9]
+hs.Opacity = 0.45
+view.CameraPosition = [27.0, -60.0, 110.0]
+view.CameraFocalPoint = [27.0, 0.0, 5.0]
+view.CameraViewUp = [0.0, 1.0, 0.0]
+view.ResetCamera()
+SetActiveView(view)
+GetActiveCamera().Dolly(1.3)
+png = os.path.join(betest.OUTPUT, "hull_inputs_render.png")
+SaveScreenshot(png, view, ImageResolution=[800, 600])
+img = betest.read_png(png)
+covered = (img.min(axis=2) < 200).mean()                          # not the white background
+blue = (img[:, :, 2] > img[:, :, 0] + 20).mean()                  # the hull alone (its rim)
+red = ((img[:, :, 0] > img[:, :, 2] + 20) & (img[:, :, 0] > img[:, :, 1] + 60)).mean()  # fibers through it
+print("render: %s, covered %.3f, hull rim %.3f, fibers %.3f of the pixels" % (png, covered, blue, red), flush=True)
+betest.check(covered > 0.08 and blue > 0.005 and red > 0.04,
+             "the render does not show the hull and its fibers (covered %.3f, hull %.3f, fibers %.3f)" % (covered, blue, red))
+betest.finish()
