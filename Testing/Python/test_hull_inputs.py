@@ -178,6 +178,62 @@ curved_hull = check_hull("nibabel .trk (arc + helix)", reader, points=ref_points
 ph, tr = tracking_pipeline.make(globals(), truth=False, snr=30)
 tracked_hull = check_hull("Fiber Tracking output", tr, bundle_array="")
 
+# --- bad input through the filters: NaN points, single-point fibers, empty data, open surface --
+from vtkmodules.util.numpy_support import numpy_to_vtk, numpy_to_vtkIdTypeArray
+from vtkmodules.vtkCommonCore import vtkPoints
+from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
+from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
+
+
+def write_fibers(path, fibers):
+    pts = np.concatenate(fibers).astype(np.float32) if fibers else np.zeros((0, 3), np.float32)
+    off = np.concatenate([[0], np.cumsum([len(f) for f in fibers])]).astype(np.int64)
+    pd = vtkPolyData()
+    p = vtkPoints()
+    p.SetData(numpy_to_vtk(pts, deep=True))
+    pd.SetPoints(p)
+    ca = vtkCellArray()
+    ca.SetData(numpy_to_vtkIdTypeArray(off, deep=True), numpy_to_vtkIdTypeArray(np.arange(len(pts), dtype=np.int64), deep=True))
+    pd.SetLines(ca)
+    w = vtkXMLPolyDataWriter()
+    w.SetFileName(path)
+    w.SetInputData(pd)
+    w.Write()
+    return XMLPolyDataReader(FileName=[path])
+
+
+tube = bundle(lambda s: np.stack([s - 15, 0 * s, 0 * s], 1), 30, 3.0, 40)
+tube[3] = tube[3].copy()
+tube[3][5] = np.nan                                    # one NaN point
+messy = tube + [np.array([[0.0, 12.0, 0.0]], np.float32), np.array([[0.0, -12.0, 0.0]], np.float32)]  # two one-point fibers
+src = write_fibers(os.path.join(OUT, "messy.vtp"), messy)
+gc.clear()
+mh = betest.fetch(FiberHull(Input=src))
+hull_ids = set(vtk_to_numpy(mh.GetCellData().GetArray("HullId")).tolist()) if mh and mh.GetNumberOfCells() else set()
+print("NaN point + single-point fibers: %d triangles, hulls %s, warned NaN %s, warned single %s"
+      % (mh.GetNumberOfCells() if mh else 0, sorted(hull_ids), gc.said("not finite"), gc.said("single point")), flush=True)
+betest.check(len(hull_ids) == 3, "expected the bundle's hull and one ball per single-point fiber, got %s" % sorted(hull_ids))
+betest.check(gc.said("not finite") and gc.said("single point"), "no warnings for NaN / single-point fibers: %s" % gc.messages)
+md = betest.fetch(FiberDistance(Input=src))
+mdd = vtk_to_numpy(md.GetPointData().GetArray("HullDistance"))
+nan_index = sum(len(f) for f in tube[:3]) + 5
+betest.check(np.isnan(mdd[nan_index]) and np.isfinite(np.delete(mdd, nan_index)).all() and (np.delete(mdd, nan_index) <= 0).all(),
+             "Fiber Distance: the NaN point should get NaN, every other point a distance <= 0 to its own hull")
+empty = write_fibers(os.path.join(OUT, "empty.vtp"), [])
+for name, make, pattern in (("Fiber Hull", lambda: FiberHull(Input=empty), "no (points|line|fibers)"),
+                            ("Fiber Distance", lambda: FiberDistance(Input=empty), "no points"),
+                            ("Bundle Intersection", lambda: BundleIntersection(Input=curved_hull, Bundle=empty), "empty")):
+    gc.clear()
+    out = betest.fetch(make())
+    is_empty = out is None or out.GetNumberOfPoints() == 0
+    print("empty input to %s: empty output %s, message %s" % (name, is_empty, gc.said(pattern)), flush=True)
+    betest.check(is_empty and gc.said(pattern), "%s on empty input: empty %s, messages %s" % (name, is_empty, gc.messages))
+gc.clear()
+cap = Sphere(Center=[0.0, 20.0, 0.0], Radius=8, StartTheta=0, EndTheta=180, ThetaResolution=32, PhiResolution=32)
+oi = betest.fetch(BundleIntersection(Input=curved_hull, Bundle=cap))
+print("open surface as the second bundle: output %d points, warned %s" % (oi.GetNumberOfPoints() if oi else 0, gc.said("not a closed surface")), flush=True)
+betest.check(gc.said("not a closed surface"), "no warning for an open second surface: %s" % gc.messages)
+
 # --- render the curved hull with its fibers and look at it --------------------------------------
 view = CreateView("RenderView")
 view.ViewSize = [800, 600]
