@@ -234,6 +234,35 @@ oi = betest.fetch(BundleIntersection(Input=curved_hull, Bundle=cap))
 print("open surface as the second bundle: output %d points, warned %s" % (oi.GetNumberOfPoints() if oi else 0, gc.said("not a closed surface")), flush=True)
 betest.check(gc.said("not a closed surface"), "no warning for an open second surface: %s" % gc.messages)
 
+# --- progress and abort through VTK (builtin session: the filters' own objects) ----------------
+for name, make in (("Fiber Hull", lambda: FiberHull(Input=reader)),
+                   ("Fiber Distance", lambda: FiberDistance(Input=reader)),
+                   ("Bundle Intersection", lambda: BundleIntersection(Input=curved_hull, Bundle=reader))):
+    for abort in (False, True):
+        proxy = make()
+        alg = proxy.GetClientSideObject()
+        seen = []
+
+        def on_progress(obj, event, seen=seen, abort=abort):
+            seen.append(obj.GetProgress())
+            if abort and len(seen) == 3:
+                obj.SetAbortExecute(1)
+
+        tag = alg.AddObserver("ProgressEvent", on_progress)
+        proxy.UpdatePipeline()
+        alg.RemoveObserver(tag)
+        out = alg.GetOutputDataObject(0)
+        n = out.GetNumberOfPoints() if out else 0
+        print("%s%s: %d progress events, last %.2f, output %d points"
+              % (name, " (aborted at the 3rd)" if abort else "", len(seen), seen[-1] if seen else -1, n), flush=True)
+        if abort:
+            betest.check(n == 0 and len(seen) < 20, "%s: abort not honoured (%d events, %d points)" % (name, len(seen), n))
+        else:
+            betest.check(len(seen) >= 5 and seen[-1] == 1.0 and n > 0, "%s: progress not reported (%s)" % (name, seen[:8]))
+            # a progress event per OpenVDB poll flooded the GUI (10k events before the throttle)
+            betest.check(len(seen) <= 400, "%s: %d progress events" % (name, len(seen)))
+        Delete(proxy)
+
 # --- render the curved hull with its fibers and look at it --------------------------------------
 view = CreateView("RenderView")
 view.ViewSize = [800, 600]

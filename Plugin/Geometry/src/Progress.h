@@ -63,15 +63,25 @@ public:
   }
 
 private:
+  // OpenVDB polls wasInterrupted() very often (meshToLevelSet: thousands of times): the
+  // callback (a VTK progress event each) is reached only when the bar moved by half a percent,
+  // 100 ms passed, or at the end; reported values never go back.
   bool poll(double fraction) {
     if (aborted_.load(std::memory_order_relaxed)) {
       return false;
     }
     if (cb_ && std::this_thread::get_id() == owner_) {
-      const double f = fraction < 0 ? lo_ : lo_ + (hi_ - lo_) * std::min(1.0, fraction);
-      if (!cb_(f)) {
-        aborted_.store(true);
-        return false;
+      double f = fraction < 0 ? lo_ : lo_ + (hi_ - lo_) * std::min(1.0, fraction);
+      f = std::max(f, lastReported_);
+      const auto now = std::chrono::steady_clock::now();
+      if (lastReported_ < 0 || f >= 1.0 || f - lastReported_ >= 0.005 ||
+        now - lastCall_ >= std::chrono::milliseconds(100)) {
+        lastReported_ = f;
+        lastCall_ = now;
+        if (!cb_(f)) {
+          aborted_.store(true);
+          return false;
+        }
       }
     }
     return true;
@@ -83,6 +93,8 @@ private:
   double lo_ = 0, hi_ = 1;
   bool timing_ = false;
   std::chrono::steady_clock::time_point last_;
+  double lastReported_ = -1;
+  std::chrono::steady_clock::time_point lastCall_;
 };
 
 } // namespace detail
