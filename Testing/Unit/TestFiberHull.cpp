@@ -401,6 +401,7 @@ TEST(FiberHull, MemoryFollowsTheBundleNotTheBoundingBox)
   // with what one dense float image of the bounding box would take.
   be::FiberHullParams p;
   p.voxelSize = 0.5;
+  p.smoothingIterations = 0; // the grids are gone before smoothing; this keeps the test short
   auto measure = [&](const Fibers& f, const char* what) {
     const be::FiberHullResult r = be::computeFiberHull(f.view(), p);
     float lo[3] = { 1e30f, 1e30f, 1e30f }, hi[3] = { -1e30f, -1e30f, -1e30f };
