@@ -46,17 +46,24 @@ void BuildLines(const std::vector<int64_t>& offsets, size_t first, size_t last, 
 }
 
 // Hands a std::vector's buffer to a vtkFloatArray without copying: VTK's free callback gets only
-// the data pointer, so the vectors are parked here until VTK releases them.
-std::mutex AdoptedMutex;
+// the data pointer, so the vectors are parked here until VTK releases them. The map and its
+// mutex are never destroyed: arrays still alive at exit (pvpython's sys.exit leaves pipeline
+// outputs to be deleted after static destructors ran) would otherwise free into a destroyed
+// map ("double free or corruption", then a hang until the test timed out).
+std::mutex& AdoptedMutex()
+{
+  static std::mutex* m = new std::mutex;
+  return *m;
+}
 std::map<void*, std::vector<float>>& Adopted()
 {
-  static std::map<void*, std::vector<float>> adopted;
-  return adopted;
+  static auto* adopted = new std::map<void*, std::vector<float>>;
+  return *adopted;
 }
 
 void ReleaseAdopted(void* p)
 {
-  std::lock_guard<std::mutex> lock(AdoptedMutex);
+  std::lock_guard<std::mutex> lock(AdoptedMutex());
   Adopted().erase(p);
 }
 
@@ -71,7 +78,7 @@ vtkSmartPointer<vtkFloatArray> AdoptVector(std::vector<float>&& v, int component
   float* data = v.data();
   const vtkIdType n = static_cast<vtkIdType>(v.size());
   {
-    std::lock_guard<std::mutex> lock(AdoptedMutex);
+    std::lock_guard<std::mutex> lock(AdoptedMutex());
     Adopted().emplace(data, std::move(v));
   }
   arr->SetArray(data, n, 0, vtkFloatArray::VTK_DATA_ARRAY_USER_DEFINED);
