@@ -54,9 +54,7 @@ TEST(BundleIntersection, CrossingCylindersGiveTheSteinmetzSolid)
     if (x > 29) {
       continue; // cap rim
     }
-    const double expect = x >= r ? x - r : -std::min(r - x, r); // inside: to the nearest outline point
-    const double want = x >= r ? expect : -std::sqrt(0.0 + std::pow(r - x, 2)) ; // along the line
-    (void)want;
+    const double expect = x - r; // inside (negative) and outside: the outline's nearest point is at |x| = r
     maxErr = std::max(maxErr, std::abs(res.overlap[i] - expect));
     ++n;
   }
