@@ -27,6 +27,23 @@ foreach(shader IN LISTS shaders)
   list(APPEND private_headers "${shader_header}")
 endforeach()
 
+# --- Fiber Hull representation (issue 7) ---
+list(APPEND classes
+  vtkBEFiberHullMapper
+  vtkBEFiberHullSilhouetteMapper
+  vtkBEFiberHullRepresentation)
+list(APPEND private_sources vtkBEFiberHullMapperHelper.cxx)
+list(APPEND private_headers vtkBEFiberHullMapperHelper.h)
+foreach(shader IN ITEMS vtkBEFiberHullVS vtkBEFiberHullFS vtkBEFiberHullSilhouetteFS)
+  vtk_encode_string(
+    INPUT "${CMAKE_CURRENT_SOURCE_DIR}/../Shaders/${shader}.glsl"
+    NAME "${shader}"
+    HEADER_OUTPUT shader_header
+    SOURCE_OUTPUT shader_source)
+  list(APPEND private_sources "${shader_source}")
+  list(APPEND private_headers "${shader_header}")
+endforeach()
+
 vtk_module_add_module(BundleExplorer::Representations
   CLASSES ${classes}
   SOURCES ${private_sources}

@@ -180,5 +180,296 @@
         </ExposedProperties>
       </SubProxy>
     </Extension>
+    <!-- ================================================================== -->
+    <!-- Fiber Hull (issue 7) -->
+    <RepresentationProxy name="BEFiberHullRepresentation"
+                         class="vtkBEFiberHullRepresentation"
+                         processes="client|renderserver|dataserver"
+                         base_proxygroup="representations"
+                         base_proxyname="SurfaceRepresentation">
+      <Documentation short_help="A fiber hull with Phong shading, silhouettes and cutaways.">
+        ParaView's Surface representation for a fiber hull: Phong shading with the view's
+        lights, screen-space silhouettes found from neighbouring depth values, back faces
+        (the hull's inner wall) drawn, and cutaways that reveal the fibers inside: around a
+        marker on the hull, around the viewport centre, where the hull faces the viewer, or on
+        one side of a plane (with the cross-section outlined). Overlaps with another bundle
+        (the Overlap array of Bundle Intersection) can be drawn transparent with a light-blue
+        outline. Every property here is a shader parameter: changing it re-executes no filter.
+      </Documentation>
+
+      <IntVectorProperty name="CutawayMode" command="SetCutawayMode"
+                         number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="None" />
+          <Entry value="1" text="Marker" />
+          <Entry value="2" text="ViewCenter" />
+          <Entry value="3" text="ViewVector" />
+          <Entry value="4" text="Plane" />
+        </EnumerationDomain>
+        <Documentation>
+          Which part of the hull is cut away. "None" (default): the whole hull. "Marker": a
+          sphere of MarkerRadius around MarkerPosition (view-independent). "ViewCenter": a
+          circle around the viewport centre of CutawayRadius with a CutawaySmoothness
+          fall-off; it follows the camera. "ViewVector": see-through where the hull faces the
+          viewer (|normal . view vector| at least FacingThreshold), rising smoothly to opaque
+          where it turns away. "Plane": the side of the plane (PlaneOrigin, PlaneNormal) the
+          normal points to, with the cross-section outlined in PlaneOutlineColor.
+        </Documentation>
+      </IntVectorProperty>
+
+      <DoubleVectorProperty name="MarkerPosition" command="SetMarkerPosition"
+                            number_of_elements="3" default_values="0 0 0">
+        <BoundsDomain name="range" mode="normal" default_mode="mid">
+          <RequiredProperties>
+            <Property function="Input" name="Input" />
+          </RequiredProperties>
+        </BoundsDomain>
+        <Documentation>
+          Centre of the Marker cutaway in world coordinates, a point on the hull (in the GUI:
+          drag the handle or press P over the hull to place it on the surface). Defaults to
+          the centre of the data when shown.
+        </Documentation>
+      </DoubleVectorProperty>
+
+      <DoubleVectorProperty name="MarkerRadius" command="SetMarkerRadius"
+                            number_of_elements="1" default_values="10">
+        <BoundsDomain name="range" mode="scaled_extent" scale_factor="0.25">
+          <RequiredProperties>
+            <Property function="Input" name="Input" />
+          </RequiredProperties>
+        </BoundsDomain>
+        <Documentation>
+          Radius of the Marker cutaway in world units (0 or more). Defaults to a quarter of
+          the data's largest extent when shown, else 10.
+        </Documentation>
+      </DoubleVectorProperty>
+
+      <DoubleVectorProperty name="CutawayRadius" command="SetCutawayRadius"
+                            number_of_elements="1" default_values="0.25">
+        <DoubleRangeDomain name="range" min="0" max="1" />
+        <Documentation>
+          Radius of the ViewCenter cutaway as a fraction of the viewport's shorter side
+          (0 to 1). Default 0.25.
+        </Documentation>
+      </DoubleVectorProperty>
+
+      <DoubleVectorProperty name="CutawaySmoothness" command="SetCutawaySmoothness"
+                            number_of_elements="1" default_values="0.25">
+        <DoubleRangeDomain name="range" min="0" max="1" />
+        <Documentation>
+          Width of the soft transition (0 to 1; 0 is a hard edge). ViewCenter: the radial
+          fall-off as a fraction of CutawayRadius. ViewVector: the rise from see-through to
+          opaque, in units of |normal . view vector|. Default 0.25.
+        </Documentation>
+      </DoubleVectorProperty>
+
+      <DoubleVectorProperty name="FacingThreshold" command="SetFacingThreshold"
+                            number_of_elements="1" default_values="0.6">
+        <DoubleRangeDomain name="range" min="0" max="1" />
+        <Documentation>
+          ViewVector cutaway: |normal . view vector| at and above which the hull is
+          see-through (0 to 1). Small values show the fibers, large values more of the hull.
+          Default 0.6.
+        </Documentation>
+      </DoubleVectorProperty>
+
+      <DoubleVectorProperty name="PlaneOrigin" command="SetPlaneOrigin"
+                            number_of_elements="3" default_values="0 0 0">
+        <BoundsDomain name="range" mode="normal" default_mode="mid">
+          <RequiredProperties>
+            <Property function="Input" name="Input" />
+          </RequiredProperties>
+        </BoundsDomain>
+        <Documentation>
+          A point of the Plane cutaway's plane (world coordinates). Defaults to the centre of
+          the data when shown.
+        </Documentation>
+      </DoubleVectorProperty>
+
+      <DoubleVectorProperty name="PlaneNormal" command="SetPlaneNormal"
+                            number_of_elements="3" default_values="1 0 0">
+        <DoubleRangeDomain name="range" />
+        <Documentation>
+          Normal of the Plane cutaway's plane; the side it points to is cut away. Need not be
+          unit length; a zero vector means 1 0 0. Default 1 0 0.
+        </Documentation>
+      </DoubleVectorProperty>
+
+      <DoubleVectorProperty name="PlaneOutlineColor" command="SetPlaneOutlineColor"
+                            number_of_elements="3" default_values="1 1 0">
+        <DoubleRangeDomain name="range" min="0 0 0" max="1 1 1" />
+        <Documentation>
+          Color of the cross-section outline of the Plane cutaway. Default yellow (1 1 0).
+        </Documentation>
+      </DoubleVectorProperty>
+
+      <DoubleVectorProperty name="PlaneOutlineWidth" command="SetPlaneOutlineWidth"
+                            number_of_elements="1" default_values="3">
+        <DoubleRangeDomain name="range" min="0" max="20" />
+        <Documentation>
+          Width of the Plane cutaway's cross-section outline in pixels (0 turns it off).
+          Default 3.
+        </Documentation>
+      </DoubleVectorProperty>
+
+      <DoubleVectorProperty name="CutawayOpacity" command="SetCutawayOpacity"
+                            number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" max="1" />
+        <Documentation>
+          Opacity (relative to the hull's Opacity) of what a cutaway cuts away, 0 to 1. 0
+          (default) removes it; larger values leave a faint hull over the fibers.
+        </Documentation>
+      </DoubleVectorProperty>
+
+
+      <DoubleVectorProperty name="SilhouetteWidth" command="SetSilhouetteWidth"
+                            number_of_elements="1" default_values="1.5">
+        <DoubleRangeDomain name="range" min="0" max="10" />
+        <Documentation>
+          Width of the screen-space silhouettes in pixels (0 to 10; 0 turns them off). They
+          mark depth jumps of the hull as drawn, cutaways applied: the outer contour, folds and
+          the rims of cuts. Default 1.5.
+        </Documentation>
+      </DoubleVectorProperty>
+
+      <DoubleVectorProperty name="SilhouetteColor" command="SetSilhouetteColor"
+                            number_of_elements="3" default_values="0 0 0">
+        <DoubleRangeDomain name="range" min="0 0 0" max="1 1 1" />
+        <Documentation>Color of the silhouettes. Default black.</Documentation>
+      </DoubleVectorProperty>
+
+      <DoubleVectorProperty name="SilhouetteDepthThreshold" command="SetSilhouetteDepthThreshold"
+                            number_of_elements="1" default_values="0.02">
+        <DoubleRangeDomain name="range" min="0.0001" max="1" />
+        <Documentation>
+          Relative depth jump per pixel that counts as a silhouette inside the hull (folds,
+          cut rims); the contour against the background is always drawn. Smaller values find
+          more edges. Default 0.02.
+        </Documentation>
+      </DoubleVectorProperty>
+
+      <IntVectorProperty name="IntersectionMarking" command="SetIntersectionMarking"
+                         number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          Marks where this hull overlaps another bundle: needs the point array
+          OverlapArrayName (Bundle Intersection writes "Overlap": negative inside the other
+          bundle, the distance along the surface to the overlap's outline). The overlapping
+          region is drawn with IntersectionOpacity and its outline in IntersectionColor.
+          Works with every cutaway mode. Default off.
+        </Documentation>
+      </IntVectorProperty>
+
+      <StringVectorProperty name="OverlapArrayName" command="SetOverlapArrayName"
+                            number_of_elements="1" default_values="Overlap">
+        <Documentation>
+          Point array read by IntersectionMarking. Default "Overlap", as written by Bundle
+          Intersection. Without it the hull is drawn unmarked.
+        </Documentation>
+      </StringVectorProperty>
+
+      <DoubleVectorProperty name="IntersectionOpacity" command="SetIntersectionOpacity"
+                            number_of_elements="1" default_values="0.2">
+        <DoubleRangeDomain name="range" min="0" max="1" />
+        <Documentation>
+          Opacity (relative to the hull's) of the overlapping region, 0 to 1. Default 0.2.
+        </Documentation>
+      </DoubleVectorProperty>
+
+      <DoubleVectorProperty name="IntersectionColor" command="SetIntersectionColor"
+                            number_of_elements="3" default_values="0.55 0.8 1">
+        <DoubleRangeDomain name="range" min="0 0 0" max="1 1 1" />
+        <Documentation>
+          Color of the overlap outline. Default light blue (0.55 0.8 1).
+        </Documentation>
+      </DoubleVectorProperty>
+
+      <DoubleVectorProperty name="IntersectionWidth" command="SetIntersectionWidth"
+                            number_of_elements="1" default_values="3">
+        <DoubleRangeDomain name="range" min="0" max="20" />
+        <Documentation>
+          Width of the overlap outline in pixels (0 turns it off). Default 3.
+        </Documentation>
+      </DoubleVectorProperty>
+      <!-- End of BEFiberHullRepresentation -->
+    </RepresentationProxy>
+
+    <!-- Fiber Hull (issue 7) -->
+    <Extension name="GeometryRepresentation">
+      <Documentation>Adds "Fiber Hull" to the representation types of surfaces.</Documentation>
+      <RepresentationType subproxy="FiberHullRepresentation" text="Fiber Hull" subtype="Surface" />
+      <SubProxy>
+        <Proxy name="FiberHullRepresentation" proxygroup="representations"
+               proxyname="BEFiberHullRepresentation" />
+        <ShareProperties subproxy="SurfaceRepresentation">
+          <Exception name="Input" />
+          <Exception name="Visibility" />
+          <Exception name="Representation" />
+        </ShareProperties>
+        <ExposedProperties>
+          <PropertyGroup label="Fiber Hull">
+            <Property name="CutawayMode" />
+            <Property name="CutawayOpacity" />
+            <Property name="SilhouetteWidth" />
+            <Property name="SilhouetteColor" />
+            <Property name="SilhouetteDepthThreshold" panel_visibility="advanced" />
+            <Hints>
+              <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                       property="Representation" value="Fiber Hull" />
+            </Hints>
+          </PropertyGroup>
+          <PropertyGroup label="Hull Marker" panel_widget="InteractiveHandle">
+            <Property function="WorldPosition" name="MarkerPosition" />
+            <Hints>
+              <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                       property="Representation" value="Fiber Hull" />
+            </Hints>
+          </PropertyGroup>
+          <PropertyGroup label="Hull Marker Radius">
+            <Property name="MarkerRadius" />
+            <Hints>
+              <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                       property="Representation" value="Fiber Hull" />
+            </Hints>
+          </PropertyGroup>
+          <PropertyGroup label="Hull View Cutaway">
+            <Property name="CutawayRadius" />
+            <Property name="CutawaySmoothness" />
+            <Property name="FacingThreshold" />
+            <Hints>
+              <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                       property="Representation" value="Fiber Hull" />
+            </Hints>
+          </PropertyGroup>
+          <PropertyGroup label="Hull Cutting Plane" panel_widget="InteractivePlane">
+            <Property function="Origin" name="PlaneOrigin" />
+            <Property function="Normal" name="PlaneNormal" />
+            <Hints>
+              <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                       property="Representation" value="Fiber Hull" />
+            </Hints>
+          </PropertyGroup>
+          <PropertyGroup label="Hull Plane Outline">
+            <Property name="PlaneOutlineColor" />
+            <Property name="PlaneOutlineWidth" />
+            <Hints>
+              <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                       property="Representation" value="Fiber Hull" />
+            </Hints>
+          </PropertyGroup>
+          <PropertyGroup label="Hull Intersection Marking">
+            <Property name="IntersectionMarking" />
+            <Property name="OverlapArrayName" panel_visibility="advanced" />
+            <Property name="IntersectionOpacity" />
+            <Property name="IntersectionColor" />
+            <Property name="IntersectionWidth" />
+            <Hints>
+              <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                       property="Representation" value="Fiber Hull" />
+            </Hints>
+          </PropertyGroup>
+        </ExposedProperties>
+      </SubProxy>
+    </Extension>
   </ProxyGroup>
 </ServerManagerConfiguration>

@@ -77,3 +77,12 @@ find_program(BE_PARAVIEW paraview)
 if(BE_PARAVIEW)
   be_add_test(gui_plugin pvpython 300 ${be_harness}/gui.sh ${be_py}/test_gui.py)
 endif()
+
+# --- Fiber Hull representation (issue 7): one script, every way of running ParaView ----------
+be_add_pvpython(pvpython_fiber_hull_properties pvpython 120 test_fiber_hull_properties.py)
+be_add_pvpython(render_fiber_hull render 180 test_fiber_hull.py builtin)
+be_add_test(render_fiber_hull_pvbatch render 180 ${BE_PVBATCH} --force-offscreen-rendering ${be_py}/test_fiber_hull.py pvbatch)
+be_add_test(clientserver_fiber_hull clientserver 240 ${be_harness}/clientserver.sh 1 ${be_py}/test_fiber_hull.py clientserver)
+if(BE_MPIEXEC)
+  be_add_test(mpi_fiber_hull mpi 300 ${be_harness}/clientserver.sh 2 ${be_py}/test_fiber_hull.py mpi)
+endif()

@@ -1,0 +1,136 @@
+#include "vtkBEFiberHullMapper.h"
+
+#include "vtkBEFiberHullMapperHelper.h"
+
+#include "vtkObjectFactory.h"
+
+#include <cmath>
+
+//------------------------------------------------------------------------------
+vtkStandardNewMacro(vtkBEFiberHullMapper);
+
+//------------------------------------------------------------------------------
+vtkBEFiberHullMapper::vtkBEFiberHullMapper()
+{
+  this->OverlapTime.Modified();
+}
+
+//------------------------------------------------------------------------------
+vtkBEFiberHullMapper::~vtkBEFiberHullMapper() = default;
+
+//------------------------------------------------------------------------------
+vtkCompositeMapperHelper2* vtkBEFiberHullMapper::CreateHelper()
+{
+  return vtkBEFiberHullMapperHelper::New();
+}
+
+//------------------------------------------------------------------------------
+void vtkBEFiberHullMapper::SetPlaneNormal(double x, double y, double z)
+{
+  const double n = std::sqrt(x * x + y * y + z * z);
+  if (!(n > 1e-12))
+  {
+    x = 1.0;
+    y = z = 0.0;
+  }
+  else
+  {
+    x /= n;
+    y /= n;
+    z /= n;
+  }
+  this->PlaneNormal[0] = x;
+  this->PlaneNormal[1] = y;
+  this->PlaneNormal[2] = z;
+}
+
+//------------------------------------------------------------------------------
+void vtkBEFiberHullMapper::SetIntersectionMarking(bool on)
+{
+  if (on != this->IntersectionMarking)
+  {
+    this->IntersectionMarking = on;
+    // the helpers upload (or drop) the overlap attribute; the data did not change
+    this->OverlapTime.Modified();
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkBEFiberHullMapper::SetOverlapArrayName(const char* name)
+{
+  std::string value = name ? name : "";
+  if (value != this->OverlapArrayName)
+  {
+    this->OverlapArrayName = value;
+    this->OverlapTime.Modified();
+  }
+}
+
+//------------------------------------------------------------------------------
+bool vtkBEFiberHullMapper::NeedsTranslucency() const
+{
+  if (this->IntersectionMarking && this->IntersectionOpacity > 0.0 &&
+    this->IntersectionOpacity < 1.0)
+  {
+    return true;
+  }
+  switch (this->CutawayMode)
+  {
+    case MARKER:
+    case PLANE:
+      return this->CutawayOpacity > 0.0 && this->CutawayOpacity < 1.0;
+    case VIEW_CENTER:
+      return this->CutawaySmoothness > 0.0 ||
+        (this->CutawayOpacity > 0.0 && this->CutawayOpacity < 1.0);
+    case VIEW_VECTOR:
+      return true;
+    default:
+      return false;
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkBEFiberHullMapper::CopyHullSettings(vtkBEFiberHullMapper* o)
+{
+  this->SetCutawayMode(o->CutawayMode);
+  this->SetMarkerPosition(o->MarkerPosition[0], o->MarkerPosition[1], o->MarkerPosition[2]);
+  this->SetMarkerRadius(o->MarkerRadius);
+  this->SetCutawayRadius(o->CutawayRadius);
+  this->SetCutawaySmoothness(o->CutawaySmoothness);
+  this->SetFacingThreshold(o->FacingThreshold);
+  this->SetPlaneOrigin(o->PlaneOrigin[0], o->PlaneOrigin[1], o->PlaneOrigin[2]);
+  this->SetPlaneNormal(o->PlaneNormal[0], o->PlaneNormal[1], o->PlaneNormal[2]);
+  this->SetPlaneOutlineColor(
+    o->PlaneOutlineColor[0], o->PlaneOutlineColor[1], o->PlaneOutlineColor[2]);
+  this->SetPlaneOutlineWidth(o->PlaneOutlineWidth);
+  this->SetCutawayOpacity(o->CutawayOpacity);
+  this->SetIntersectionMarking(o->IntersectionMarking);
+  this->SetOverlapArrayName(o->OverlapArrayName.c_str());
+  this->SetIntersectionOpacity(o->IntersectionOpacity);
+  this->SetIntersectionColor(
+    o->IntersectionColor[0], o->IntersectionColor[1], o->IntersectionColor[2]);
+  this->SetIntersectionWidth(o->IntersectionWidth);
+}
+
+//------------------------------------------------------------------------------
+void vtkBEFiberHullMapper::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "CutawayMode: " << this->CutawayMode << "\n";
+  os << indent << "MarkerPosition: " << this->MarkerPosition[0] << " " << this->MarkerPosition[1]
+     << " " << this->MarkerPosition[2] << "\n";
+  os << indent << "MarkerRadius: " << this->MarkerRadius << "\n";
+  os << indent << "CutawayRadius: " << this->CutawayRadius << "\n";
+  os << indent << "CutawaySmoothness: " << this->CutawaySmoothness << "\n";
+  os << indent << "FacingThreshold: " << this->FacingThreshold << "\n";
+  os << indent << "PlaneOrigin: " << this->PlaneOrigin[0] << " " << this->PlaneOrigin[1] << " "
+     << this->PlaneOrigin[2] << "\n";
+  os << indent << "PlaneNormal: " << this->PlaneNormal[0] << " " << this->PlaneNormal[1] << " "
+     << this->PlaneNormal[2] << "\n";
+  os << indent << "PlaneOutlineWidth: " << this->PlaneOutlineWidth << "\n";
+  os << indent << "CutawayOpacity: " << this->CutawayOpacity << "\n";
+  os << indent << "IntersectionMarking: " << this->IntersectionMarking << "\n";
+  os << indent << "OverlapArrayName: " << this->OverlapArrayName << "\n";
+  os << indent << "IntersectionOpacity: " << this->IntersectionOpacity << "\n";
+  os << indent << "IntersectionWidth: " << this->IntersectionWidth << "\n";
+}

@@ -1,0 +1,213 @@
+#include "vtkBEFiberHullRepresentation.h"
+
+#include "vtkBEFiberHullMapper.h"
+#include "vtkBEFiberHullSilhouetteMapper.h"
+
+#include "vtkActor.h"
+#include "vtkObjectFactory.h"
+#include "vtkPVLODActor.h"
+#include "vtkPVRenderView.h"
+#include "vtkRenderer.h"
+
+namespace
+{
+vtkBEFiberHullMapper* Hull(vtkMapper* m)
+{
+  return static_cast<vtkBEFiberHullMapper*>(m);
+}
+}
+
+// Forwards a setter to both hull mappers, then re-decides the render pass. No Modified().
+#define BE_HULL_FORWARD(call)                                                                      \
+  Hull(this->Mapper)->call;                                                                        \
+  Hull(this->LODMapper)->call;                                                                     \
+  this->UpdateTranslucency()
+
+//------------------------------------------------------------------------------
+vtkStandardNewMacro(vtkBEFiberHullRepresentation);
+
+//------------------------------------------------------------------------------
+vtkBEFiberHullRepresentation::vtkBEFiberHullRepresentation()
+{
+  // Replace the superclass's mappers, keeping its picking set-up (process and composite ids
+  // for parallel and multiblock selections).
+  this->Mapper->Delete();
+  this->LODMapper->Delete();
+  vtkBEFiberHullMapper* mapper = vtkBEFiberHullMapper::New();
+  mapper->SetProcessIdArrayName("vtkProcessId");
+  mapper->SetCompositeIdArrayName("vtkCompositeIndex");
+  this->Mapper = mapper;
+  this->LODMapper = vtkBEFiberHullMapper::New();
+  this->SetArrayIdNames(nullptr, nullptr);
+  this->SetupDefaults();
+
+  // vtkPVLODActor creates its shader property lazily; without this it made a new one per
+  // frame, and every frame rebuilt the shaders.
+  this->Actor->GetShaderProperty();
+
+  this->SilhouetteMapper = vtkBEFiberHullSilhouetteMapper::New();
+  this->SilhouetteMapper->SetHull(this->Actor, Hull(this->Mapper), Hull(this->LODMapper));
+  this->SilhouetteActor = vtkActor::New();
+  this->SilhouetteActor->SetMapper(this->SilhouetteMapper);
+  this->SilhouetteActor->SetPickable(0);
+  this->SilhouetteActor->SetVisibility(0);
+}
+
+//------------------------------------------------------------------------------
+vtkBEFiberHullRepresentation::~vtkBEFiberHullRepresentation()
+{
+  this->SilhouetteActor->Delete();
+  this->SilhouetteMapper->Delete();
+}
+
+//------------------------------------------------------------------------------
+bool vtkBEFiberHullRepresentation::AddToView(vtkView* view)
+{
+  if (vtkPVRenderView* rview = vtkPVRenderView::SafeDownCast(view))
+  {
+    rview->GetRenderer()->AddActor(this->SilhouetteActor);
+  }
+  return this->Superclass::AddToView(view);
+}
+
+//------------------------------------------------------------------------------
+bool vtkBEFiberHullRepresentation::RemoveFromView(vtkView* view)
+{
+  if (vtkPVRenderView* rview = vtkPVRenderView::SafeDownCast(view))
+  {
+    rview->GetRenderer()->RemoveActor(this->SilhouetteActor);
+  }
+  return this->Superclass::RemoveFromView(view);
+}
+
+//------------------------------------------------------------------------------
+void vtkBEFiberHullRepresentation::SetVisibility(bool val)
+{
+  this->Superclass::SetVisibility(val);
+  this->SilhouetteActor->SetVisibility(val ? 1 : 0);
+}
+
+//------------------------------------------------------------------------------
+void vtkBEFiberHullRepresentation::UpdateTranslucency()
+{
+  const bool translucent = Hull(this->Mapper)->NeedsTranslucency();
+  if ((this->Actor->GetForceTranslucent() != 0) != translucent)
+  {
+    this->Actor->SetForceTranslucent(translucent);
+  }
+}
+
+//------------------------------------------------------------------------------
+vtkBEFiberHullMapper* vtkBEFiberHullRepresentation::GetHullMapper()
+{
+  return Hull(this->Mapper);
+}
+
+//------------------------------------------------------------------------------
+void vtkBEFiberHullRepresentation::SetCutawayMode(int m)
+{
+  BE_HULL_FORWARD(SetCutawayMode(m));
+}
+
+int vtkBEFiberHullRepresentation::GetCutawayMode()
+{
+  return Hull(this->Mapper)->GetCutawayMode();
+}
+
+void vtkBEFiberHullRepresentation::SetMarkerPosition(double x, double y, double z)
+{
+  BE_HULL_FORWARD(SetMarkerPosition(x, y, z));
+}
+
+void vtkBEFiberHullRepresentation::SetMarkerRadius(double r)
+{
+  BE_HULL_FORWARD(SetMarkerRadius(r));
+}
+
+void vtkBEFiberHullRepresentation::SetCutawayRadius(double r)
+{
+  BE_HULL_FORWARD(SetCutawayRadius(r));
+}
+
+void vtkBEFiberHullRepresentation::SetCutawaySmoothness(double s)
+{
+  BE_HULL_FORWARD(SetCutawaySmoothness(s));
+}
+
+void vtkBEFiberHullRepresentation::SetFacingThreshold(double t)
+{
+  BE_HULL_FORWARD(SetFacingThreshold(t));
+}
+
+void vtkBEFiberHullRepresentation::SetPlaneOrigin(double x, double y, double z)
+{
+  BE_HULL_FORWARD(SetPlaneOrigin(x, y, z));
+}
+
+void vtkBEFiberHullRepresentation::SetPlaneNormal(double x, double y, double z)
+{
+  BE_HULL_FORWARD(SetPlaneNormal(x, y, z));
+}
+
+void vtkBEFiberHullRepresentation::SetPlaneOutlineColor(double r, double g, double b)
+{
+  BE_HULL_FORWARD(SetPlaneOutlineColor(r, g, b));
+}
+
+void vtkBEFiberHullRepresentation::SetPlaneOutlineWidth(double w)
+{
+  BE_HULL_FORWARD(SetPlaneOutlineWidth(w));
+}
+
+void vtkBEFiberHullRepresentation::SetCutawayOpacity(double a)
+{
+  BE_HULL_FORWARD(SetCutawayOpacity(a));
+}
+
+void vtkBEFiberHullRepresentation::SetIntersectionMarking(bool on)
+{
+  BE_HULL_FORWARD(SetIntersectionMarking(on));
+}
+
+void vtkBEFiberHullRepresentation::SetOverlapArrayName(const char* name)
+{
+  BE_HULL_FORWARD(SetOverlapArrayName(name));
+}
+
+void vtkBEFiberHullRepresentation::SetIntersectionOpacity(double a)
+{
+  BE_HULL_FORWARD(SetIntersectionOpacity(a));
+}
+
+void vtkBEFiberHullRepresentation::SetIntersectionColor(double r, double g, double b)
+{
+  BE_HULL_FORWARD(SetIntersectionColor(r, g, b));
+}
+
+void vtkBEFiberHullRepresentation::SetIntersectionWidth(double w)
+{
+  BE_HULL_FORWARD(SetIntersectionWidth(w));
+}
+
+void vtkBEFiberHullRepresentation::SetSilhouetteWidth(double w)
+{
+  this->SilhouetteMapper->SetWidth(w);
+}
+
+void vtkBEFiberHullRepresentation::SetSilhouetteColor(double r, double g, double b)
+{
+  this->SilhouetteMapper->SetColor(r, g, b);
+}
+
+void vtkBEFiberHullRepresentation::SetSilhouetteDepthThreshold(double t)
+{
+  this->SilhouetteMapper->SetDepthThreshold(t);
+}
+
+//------------------------------------------------------------------------------
+void vtkBEFiberHullRepresentation::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "CutawayMode: " << this->GetCutawayMode() << "\n";
+  os << indent << "SilhouetteWidth: " << this->SilhouetteMapper->GetWidth() << "\n";
+}

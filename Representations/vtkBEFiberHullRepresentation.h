@@ -1,0 +1,89 @@
+/**
+ * @class vtkBEFiberHullRepresentation
+ * @brief ParaView's surface representation of a fiber hull with cutaways and silhouettes.
+ *
+ * A vtkGeometryRepresentationWithFaces (the class of ParaView's SurfaceRepresentation proxy)
+ * whose mappers are vtkBEFiberHullMapper (Phong shading, the cutaway modes, plane outline,
+ * intersection marking), plus a second, opaque, non-pickable actor whose
+ * vtkBEFiberHullSilhouetteMapper draws screen-space silhouettes from the hull's depth.
+ * Coloring, opacity, picking, LOD and parallel rendering work as for "Surface". The XML
+ * (ServerManager/BundleExplorerRepresentations.xml) adds it to the geometry representation as
+ * the representation type "Fiber Hull".
+ *
+ * Every setter here only stores values in the mappers: no Modified() on this representation,
+ * so changing a cutaway re-executes no filter and rebuilds no buffer. Settings that can give
+ * fragments an opacity between 0 and 1 send the hull to the translucent pass
+ * (ForceTranslucent), where ParaView's depth peeling orders it against other translucent
+ * geometry.
+ */
+#ifndef vtkBEFiberHullRepresentation_h
+#define vtkBEFiberHullRepresentation_h
+
+#include "BundleExplorerRepresentationsModule.h" // for export macro
+#include "vtkGeometryRepresentationWithFaces.h"
+
+class vtkActor;
+class vtkBEFiberHullMapper;
+class vtkBEFiberHullSilhouetteMapper;
+
+class BUNDLEEXPLORERREPRESENTATIONS_EXPORT vtkBEFiberHullRepresentation
+  : public vtkGeometryRepresentationWithFaces
+{
+public:
+  static vtkBEFiberHullRepresentation* New();
+  vtkTypeMacro(vtkBEFiberHullRepresentation, vtkGeometryRepresentationWithFaces);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /// See vtkBEFiberHullMapper for meanings and defaults.
+  void SetCutawayMode(int m);
+  int GetCutawayMode();
+  void SetMarkerPosition(double x, double y, double z);
+  void SetMarkerRadius(double r);
+  void SetCutawayRadius(double r);
+  void SetCutawaySmoothness(double s);
+  void SetFacingThreshold(double t);
+  void SetPlaneOrigin(double x, double y, double z);
+  void SetPlaneNormal(double x, double y, double z);
+  void SetPlaneOutlineColor(double r, double g, double b);
+  void SetPlaneOutlineWidth(double w);
+  void SetCutawayOpacity(double a);
+  void SetIntersectionMarking(bool on);
+  void SetOverlapArrayName(const char* name);
+  void SetIntersectionOpacity(double a);
+  void SetIntersectionColor(double r, double g, double b);
+  void SetIntersectionWidth(double w);
+  ///@}
+
+  ///@{
+  /// Silhouettes: width in pixels (0 off, default 1.5), color (default black) and the
+  /// relative depth jump that counts as an edge (default 0.02).
+  void SetSilhouetteWidth(double w);
+  void SetSilhouetteColor(double r, double g, double b);
+  void SetSilhouetteDepthThreshold(double t);
+  ///@}
+
+  void SetVisibility(bool val) override;
+
+  /// The hull mapper (full resolution), for tests and the benchmark.
+  vtkBEFiberHullMapper* GetHullMapper();
+
+protected:
+  vtkBEFiberHullRepresentation();
+  ~vtkBEFiberHullRepresentation() override;
+
+  bool AddToView(vtkView* view) override;
+  bool RemoveFromView(vtkView* view) override;
+
+  /// Sends the hull to the translucent pass when the settings need it.
+  void UpdateTranslucency();
+
+  vtkActor* SilhouetteActor;
+  vtkBEFiberHullSilhouetteMapper* SilhouetteMapper;
+
+private:
+  vtkBEFiberHullRepresentation(const vtkBEFiberHullRepresentation&) = delete;
+  void operator=(const vtkBEFiberHullRepresentation&) = delete;
+};
+
+#endif

@@ -1,0 +1,258 @@
+#include "vtkBEFiberHullSilhouetteMapper.h"
+
+#include "vtkBEFiberHullMapper.h"
+
+#include "vtkActor.h"
+#include "vtkCamera.h"
+#include "vtkCompositeDataDisplayAttributes.h"
+#include "vtkMatrix4x4.h"
+#include "vtkObjectFactory.h"
+#include "vtkOpenGLFramebufferObject.h"
+#include "vtkOpenGLQuadHelper.h"
+#include "vtkOpenGLRenderWindow.h"
+#include "vtkOpenGLRenderer.h"
+#include "vtkOpenGLShaderCache.h"
+#include "vtkOpenGLState.h"
+#include "vtkPVLODActor.h"
+#include "vtkProperty.h"
+#include "vtkRenderer.h"
+#include "vtkShaderProgram.h"
+#include "vtkTextureObject.h"
+#include "vtk_glew.h"
+
+#include "vtkBEFiberHullSilhouetteFS.h"
+
+//------------------------------------------------------------------------------
+vtkStandardNewMacro(vtkBEFiberHullSilhouetteMapper);
+
+//------------------------------------------------------------------------------
+vtkBEFiberHullSilhouetteMapper::vtkBEFiberHullSilhouetteMapper()
+{
+  this->SetScalarVisibility(0);
+  for (vtkBEFiberHullMapper* m : { this->DepthMapper.Get(), this->DepthLODMapper.Get() })
+  {
+    m->SetScalarVisibility(0);
+    m->SetAlphaCut(0.5);
+  }
+  // only depth matters: no lighting work
+  this->DepthActor->GetProperty()->SetLighting(false);
+}
+
+//------------------------------------------------------------------------------
+vtkBEFiberHullSilhouetteMapper::~vtkBEFiberHullSilhouetteMapper()
+{
+  // the GL resources go with the window (ReleaseGraphicsResources); without a context only
+  // the objects are freed
+  if (this->Framebuffer)
+  {
+    this->Framebuffer->Delete();
+  }
+  if (this->DepthTexture)
+  {
+    this->DepthTexture->Delete();
+  }
+  if (this->ColorTexture)
+  {
+    this->ColorTexture->Delete();
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkBEFiberHullSilhouetteMapper::SetHull(
+  vtkPVLODActor* actor, vtkBEFiberHullMapper* mapper, vtkBEFiberHullMapper* lod)
+{
+  this->HullActor = actor;
+  this->HullMapper = mapper;
+  this->HullLODMapper = lod;
+}
+
+//------------------------------------------------------------------------------
+double* vtkBEFiberHullSilhouetteMapper::GetBounds()
+{
+  if (this->HullMapper && this->HullMapper->GetInputDataObject(0, 0))
+  {
+    return this->HullMapper->GetBounds();
+  }
+  vtkMath::UninitializeBounds(this->Bounds);
+  return this->Bounds;
+}
+
+//------------------------------------------------------------------------------
+void vtkBEFiberHullSilhouetteMapper::ReleaseGraphicsResources(vtkWindow* win)
+{
+  this->DepthMapper->ReleaseGraphicsResources(win);
+  this->DepthLODMapper->ReleaseGraphicsResources(win);
+  if (this->Framebuffer)
+  {
+    this->Framebuffer->ReleaseGraphicsResources(win);
+  }
+  if (this->DepthTexture)
+  {
+    this->DepthTexture->ReleaseGraphicsResources(win);
+  }
+  if (this->ColorTexture)
+  {
+    this->ColorTexture->ReleaseGraphicsResources(win);
+  }
+  if (this->Quad)
+  {
+    this->Quad->ReleaseGraphicsResources(win);
+    this->Quad.reset();
+  }
+  this->Superclass::ReleaseGraphicsResources(win);
+}
+
+//------------------------------------------------------------------------------
+void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUsed(act))
+{
+  if (ren->GetSelector() || this->Width <= 0.0 || !this->HullActor || !this->HullMapper ||
+    !this->HullActor->GetVisibility())
+  {
+    return;
+  }
+  const bool lod = this->HullActor->GetEnableLOD() != 0 && this->HullLODMapper;
+  vtkBEFiberHullMapper* source = lod ? this->HullLODMapper : this->HullMapper;
+  vtkBEFiberHullMapper* depth = lod ? this->DepthLODMapper.Get() : this->DepthMapper.Get();
+  vtkDataObject* data = source->GetInputDataObject(0, 0);
+  if (!data)
+  {
+    return;
+  }
+  if (depth->GetInputDataObject(0, 0) != data)
+  {
+    depth->SetInputDataObject(data);
+  }
+  depth->CopyHullSettings(source);
+  if (depth->GetCompositeDataDisplayAttributes() != source->GetCompositeDataDisplayAttributes())
+  {
+    depth->SetCompositeDataDisplayAttributes(source->GetCompositeDataDisplayAttributes());
+  }
+  // Follow the hull actor's placement without touching the matrix when it did not change.
+  vtkNew<vtkMatrix4x4> placement;
+  this->HullActor->GetMatrix(placement);
+  vtkMatrix4x4* current = this->DepthActor->GetUserMatrix();
+  bool same = current != nullptr;
+  for (int i = 0; same && i < 16; ++i)
+  {
+    same = current->GetElement(i / 4, i % 4) == placement->GetElement(i / 4, i % 4);
+  }
+  if (!same)
+  {
+    vtkNew<vtkMatrix4x4> copy;
+    copy->DeepCopy(placement);
+    this->DepthActor->SetUserMatrix(copy);
+  }
+
+  vtkOpenGLRenderWindow* win = static_cast<vtkOpenGLRenderWindow*>(ren->GetRenderWindow());
+  vtkOpenGLState* ostate = win->GetState();
+  int w, h, x0, y0;
+  ren->GetTiledSizeAndOrigin(&w, &h, &x0, &y0);
+  if (w < 1 || h < 1)
+  {
+    return;
+  }
+
+  if (!this->Framebuffer)
+  {
+    this->Framebuffer = vtkOpenGLFramebufferObject::New();
+    this->DepthTexture = vtkTextureObject::New();
+    this->ColorTexture = vtkTextureObject::New();
+  }
+  this->Framebuffer->SetContext(win);
+  this->DepthTexture->SetContext(win);
+  this->ColorTexture->SetContext(win);
+  if (this->DepthTexture->GetWidth() != static_cast<unsigned int>(w) ||
+    this->DepthTexture->GetHeight() != static_cast<unsigned int>(h) ||
+    !this->DepthTexture->GetHandle())
+  {
+    this->DepthTexture->SetWrapS(vtkTextureObject::ClampToEdge);
+    this->DepthTexture->SetWrapT(vtkTextureObject::ClampToEdge);
+    this->DepthTexture->SetMinificationFilter(vtkTextureObject::Nearest);
+    this->DepthTexture->SetMagnificationFilter(vtkTextureObject::Nearest);
+    this->DepthTexture->AllocateDepth(w, h, vtkTextureObject::Float32);
+    this->ColorTexture->Allocate2D(w, h, 4, VTK_UNSIGNED_CHAR);
+    ostate->PushFramebufferBindings();
+    this->Framebuffer->Bind();
+    this->Framebuffer->AddColorAttachment(0, this->ColorTexture);
+    this->Framebuffer->AddDepthAttachment(this->DepthTexture);
+    ostate->PopFramebufferBindings();
+  }
+
+  // 1. the hull's depth, cutaways applied
+  {
+    ostate->PushFramebufferBindings();
+    this->Framebuffer->Bind();
+    this->Framebuffer->ActivateDrawBuffer(0);
+    vtkOpenGLState::ScopedglViewport viewport(ostate);
+    vtkOpenGLState::ScopedglScissor scissor(ostate);
+    vtkOpenGLState::ScopedglDepthMask depthMask(ostate);
+    vtkOpenGLState::ScopedglClearColor clearColor(ostate);
+    vtkOpenGLState::ScopedglDepthFunc depthFunc(ostate);
+    vtkOpenGLState::ScopedglEnableDisable depthTest(ostate, GL_DEPTH_TEST);
+    vtkOpenGLState::ScopedglEnableDisable blend(ostate, GL_BLEND);
+    ostate->vtkglViewport(0, 0, w, h);
+    ostate->vtkglScissor(0, 0, w, h);
+    ostate->vtkglDepthMask(GL_TRUE);
+    ostate->vtkglEnable(GL_DEPTH_TEST);
+    ostate->vtkglDepthFunc(GL_LEQUAL);
+    ostate->vtkglDisable(GL_BLEND);
+    ostate->vtkglClearColor(0.0, 0.0, 0.0, 0.0);
+    ostate->vtkglClearDepth(1.0);
+    ostate->vtkglClear(GL_DEPTH_BUFFER_BIT | GL_COLOR_BUFFER_BIT);
+    depth->Render(ren, this->DepthActor);
+    ostate->PopFramebufferBindings();
+  }
+
+  // 2. the edge pass over the viewport
+  if (!this->Quad)
+  {
+    this->Quad.reset(new vtkOpenGLQuadHelper(win, nullptr, vtkBEFiberHullSilhouetteFS, ""));
+  }
+  else
+  {
+    win->GetShaderCache()->ReadyShaderProgram(this->Quad->Program);
+  }
+  vtkShaderProgram* prog = this->Quad->Program;
+  if (!prog)
+  {
+    vtkErrorMacro("the silhouette shader did not compile");
+    return;
+  }
+  this->DepthTexture->Activate();
+  prog->SetUniformi("beDepth", this->DepthTexture->GetTextureUnit());
+  float texel[2] = { 1.0f / w, 1.0f / h };
+  prog->SetUniform2f("beTexel", texel);
+  prog->SetUniformf("beWidth", static_cast<float>(this->Width));
+  float color[3] = { static_cast<float>(this->Color[0]), static_cast<float>(this->Color[1]),
+    static_cast<float>(this->Color[2]) };
+  prog->SetUniform3f("beColor", color);
+  vtkCamera* cam = ren->GetActiveCamera();
+  double range[2];
+  cam->GetClippingRange(range);
+  prog->SetUniformf("beNear", static_cast<float>(range[0]));
+  prog->SetUniformf("beFar", static_cast<float>(range[1]));
+  prog->SetUniformi("beParallel", cam->GetParallelProjection() ? 1 : 0);
+  prog->SetUniformf("beThreshold", static_cast<float>(this->DepthThreshold));
+  {
+    vtkOpenGLState::ScopedglDepthMask depthMask(ostate);
+    vtkOpenGLState::ScopedglDepthFunc depthFunc(ostate);
+    vtkOpenGLState::ScopedglEnableDisable depthTest(ostate, GL_DEPTH_TEST);
+    vtkOpenGLState::ScopedglEnableDisable blend(ostate, GL_BLEND);
+    ostate->vtkglEnable(GL_DEPTH_TEST);
+    ostate->vtkglDepthMask(GL_TRUE);
+    ostate->vtkglDepthFunc(GL_LEQUAL);
+    ostate->vtkglDisable(GL_BLEND);
+    this->Quad->Render();
+  }
+  this->DepthTexture->Deactivate();
+}
+
+//------------------------------------------------------------------------------
+void vtkBEFiberHullSilhouetteMapper::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Width: " << this->Width << "\n";
+  os << indent << "Color: " << this->Color[0] << " " << this->Color[1] << " " << this->Color[2]
+     << "\n";
+  os << indent << "DepthThreshold: " << this->DepthThreshold << "\n";
+}

@@ -1,0 +1,102 @@
+/**
+ * @class vtkBEFiberHullSilhouetteMapper
+ * @brief Screen-space silhouettes of a fiber hull from neighbouring depth values.
+ *
+ * A representation cannot add render passes to a ParaView 5.11 view, so the silhouettes are
+ * drawn by this mapper of a second, opaque, non-pickable actor. On each render it
+ *  1. draws the hull (the data and cutaway settings of the hull's own vtkBEFiberHullMapper,
+ *     full resolution or LOD as the hull actor uses) into a depth texture of the viewport's
+ *     size, cutaways applied, so the rims of cuts have edges too;
+ *  2. draws one viewport-sized pass (Shaders/vtkBEFiberHullSilhouetteFS.glsl) that marks
+ *     pixels where the linearised depth jumps (against the background or by more than
+ *     DepthThreshold relative to a neighbour up to Width pixels away) in Color, writing the
+ *     nearer depth, so fibers in front of the hull hide the line and fibers behind do not.
+ * Nothing is drawn during hardware selection or with Width 0. Width, Color and DepthThreshold
+ * are uniforms.
+ */
+#ifndef vtkBEFiberHullSilhouetteMapper_h
+#define vtkBEFiberHullSilhouetteMapper_h
+
+#include "BundleExplorerRepresentationsModule.h" // for export macro
+#include "vtkMapper.h"
+#include "vtkNew.h" // for vtkNew
+
+#include <memory> // for std::unique_ptr
+
+class vtkActor;
+class vtkBEFiberHullMapper;
+class vtkOpenGLFramebufferObject;
+class vtkOpenGLQuadHelper;
+class vtkPVLODActor;
+class vtkTextureObject;
+
+class BUNDLEEXPLORERREPRESENTATIONS_EXPORT vtkBEFiberHullSilhouetteMapper : public vtkMapper
+{
+public:
+  static vtkBEFiberHullSilhouetteMapper* New();
+  vtkTypeMacro(vtkBEFiberHullSilhouetteMapper, vtkMapper);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// The hull actor and its two mappers whose data and settings are followed (not owned:
+  /// the representation owns all three and outlives this mapper's use).
+  void SetHull(vtkPVLODActor* actor, vtkBEFiberHullMapper* mapper, vtkBEFiberHullMapper* lod);
+
+  ///@{
+  /// Line width in pixels, 0 (off) to 10. Default 1.5.
+  void SetWidth(double w) { this->Width = w < 0.0 ? 0.0 : (w > 10.0 ? 10.0 : w); }
+  double GetWidth() const { return this->Width; }
+  ///@}
+
+  ///@{
+  /// Line color. Default black.
+  void SetColor(double r, double g, double b)
+  {
+    this->Color[0] = r;
+    this->Color[1] = g;
+    this->Color[2] = b;
+  }
+  const double* GetColor() const { return this->Color; }
+  ///@}
+
+  ///@{
+  /// Relative depth jump per pixel that counts as an edge inside the hull (folds, cut rims).
+  /// Default 0.02.
+  void SetDepthThreshold(double t) { this->DepthThreshold = t > 1e-6 ? t : 1e-6; }
+  double GetDepthThreshold() const { return this->DepthThreshold; }
+  ///@}
+
+  void Render(vtkRenderer* ren, vtkActor* act) override;
+  double* GetBounds() override;
+  using vtkMapper::GetBounds;
+  void ReleaseGraphicsResources(vtkWindow* win) override;
+  bool HasOpaqueGeometry() override { return true; }
+  bool HasTranslucentPolygonalGeometry() override { return false; }
+
+protected:
+  vtkBEFiberHullSilhouetteMapper();
+  ~vtkBEFiberHullSilhouetteMapper() override;
+
+  vtkPVLODActor* HullActor = nullptr;
+  vtkBEFiberHullMapper* HullMapper = nullptr;
+  vtkBEFiberHullMapper* HullLODMapper = nullptr;
+
+  // the hull is drawn again, with these, into the depth texture
+  vtkNew<vtkBEFiberHullMapper> DepthMapper;
+  vtkNew<vtkBEFiberHullMapper> DepthLODMapper;
+  vtkNew<vtkActor> DepthActor;
+
+  vtkOpenGLFramebufferObject* Framebuffer = nullptr;
+  vtkTextureObject* DepthTexture = nullptr;
+  vtkTextureObject* ColorTexture = nullptr;
+  std::unique_ptr<vtkOpenGLQuadHelper> Quad;
+
+  double Width = 1.5;
+  double Color[3] = { 0.0, 0.0, 0.0 };
+  double DepthThreshold = 0.02;
+
+private:
+  vtkBEFiberHullSilhouetteMapper(const vtkBEFiberHullSilhouetteMapper&) = delete;
+  void operator=(const vtkBEFiberHullSilhouetteMapper&) = delete;
+};
+
+#endif

@@ -1,0 +1,113 @@
+// Fiber Hull: fragment shader pieces spliced into VTK's polydata fragment shader by
+// vtkBEFiberHullMapperHelper (VTK's color, Phong lighting, picking and depth peeling code
+// stay in place). Sections start at "//BE::name" lines. All parameters are uniforms, so
+// moving a cutaway rebuilds nothing.
+//BE::Dec
+in vec4 beVertexVC;
+#ifdef BE_OVERLAP
+in float beOverlapV;
+#endif
+uniform int beMode;             // 0 none, 1 marker, 2 view centre, 3 view vector, 4 plane
+uniform vec3 beMarkerVC;        // marker centre, view coordinates
+uniform float beMarkerRadius;   // world units
+uniform vec2 beFragOffset;      // gl_FragCoord.xy + offset = pixel of the whole image
+uniform vec2 beViewCenter;      // viewport centre, pixels of the whole image
+uniform float beViewRadius;     // pixels
+uniform float beViewSmooth;     // pixels
+uniform float beFacing;         // |n.v| threshold
+uniform float beFacingSmooth;
+uniform vec4 bePlaneVC;         // plane (unit normal, offset) in view coordinates
+uniform vec3 bePlaneColor;
+uniform float bePlaneWidth;     // pixels
+uniform float bePlaneMaxWorld;  // cap of the outline band in world units
+uniform float beCutOpacity;
+uniform float beAlphaCut;       // drop fragments fainter than this (silhouette depth pass)
+uniform int beParallel;
+uniform int beMarkOverlap;
+uniform vec3 beOverlapColor;
+uniform float beOverlapOpacity;
+uniform float beOverlapWidth;   // pixels
+//BE::UniformFlow
+  // derivatives before any discard
+  float bePlaneDist = dot(bePlaneVC.xyz, beVertexVC.xyz) + bePlaneVC.w;
+  float bePlaneFw = fwidth(bePlaneDist);
+  vec3 beFaceN = normalize(cross(dFdx(beVertexVC.xyz), dFdy(beVertexVC.xyz)));
+#ifdef BE_OVERLAP
+  float beOv = beOverlapV;
+  float beOvFw = fwidth(beOv);
+#endif
+//BE::Clip
+  // beKeep: 1 where the hull stays, 0 where a cutaway removes it; beEdge: 1 on an outline
+  float beKeep = 1.0;
+  int beEdge = 0;
+  if (beMode == 1)
+  {
+    beKeep = distance(beVertexVC.xyz, beMarkerVC) < beMarkerRadius ? 0.0 : 1.0;
+  }
+  else if (beMode == 2 && gl_FrontFacing)
+  {
+    // only the wall facing the viewer: the far wall stays, seen from inside through the cut
+    float r = length(gl_FragCoord.xy + beFragOffset - beViewCenter);
+    beKeep = beViewSmooth > 0.0 ? smoothstep(beViewRadius, beViewRadius + beViewSmooth, r)
+                                : step(beViewRadius, r);
+  }
+  else if (beMode == 4)
+  {
+    beKeep = bePlaneDist > 0.0 ? 0.0 : 1.0;
+    if (bePlaneDist <= 0.0 && -bePlaneDist < min(bePlaneWidth * bePlaneFw, bePlaneMaxWorld))
+    {
+      beEdge = 1;
+    }
+  }
+  float beAlpha = mix(beCutOpacity, 1.0, beKeep);
+#ifdef BE_OVERLAP
+  if (beMarkOverlap != 0 && beOverlapV < 1e19)
+  {
+    float band = beOverlapWidth * beOvFw;
+    if (abs(beOv) < band && beKeep > 0.0)
+    {
+      beEdge = 2;
+    }
+    else if (beOv < 0.0)
+    {
+      beAlpha *= beOverlapOpacity;
+    }
+  }
+#endif
+  if (beEdge == 0 && (beAlpha <= 0.0 || beAlpha < beAlphaCut) && beMode != 3)
+  {
+    discard;
+  }
+//BE::Light
+  // after VTK's lighting: the view-vector cutaway and the outline colors
+  if (beEdge == 1)
+  {
+    gl_FragData[0].rgb = bePlaneColor;
+  }
+  else if (beEdge == 2)
+  {
+    gl_FragData[0].rgb = beOverlapColor;
+  }
+  else
+  {
+    if (beMode == 3 && gl_FrontFacing)
+    {
+      // the outer side of the hull only (normals point outward): the inner wall seen through
+      // the see-through part stays opaque
+#ifdef BE_NORMALVC
+      vec3 beN = normalize(normalVC);
+#else
+      vec3 beN = beFaceN;
+#endif
+      vec3 beV = beParallel != 0 ? vec3(0.0, 0.0, 1.0) : normalize(-beVertexVC.xyz);
+      float facing = abs(dot(beN, beV));
+      float lo = max(beFacing - beFacingSmooth, 0.0);
+      float cut = beFacing > lo ? smoothstep(lo, beFacing, facing) : step(beFacing, facing);
+      beAlpha *= mix(1.0, beCutOpacity, cut);
+      if (beAlpha < beAlphaCut)
+      {
+        discard;
+      }
+    }
+    gl_FragData[0].a *= beAlpha;
+  }

@@ -1,0 +1,276 @@
+"""Fiber Hull representation on the phantom: the hull of bundle 0 (with the Overlap array of
+Bundle Intersection against bundle 1) over both bundles' fibers, fixed window and camera.
+
+For every cutaway mode: a render baseline and pixel checks that do not depend on it: where a
+mode cuts, fiber colors show (red bundle 0 inside the hull); where it does not, the hull's
+color does. Without a cutaway no fiber inside the hull shows (depth against the fibers), the
+silhouettes are there (dark pixels that vanish with SilhouetteWidth 0). Moving the marker or
+the plane changes the image and re-executes no filter. One script for every way a user runs
+ParaView (argument: builtin, pvbatch, clientserver, mpi); all compare with the same baselines.
+"""
+import math
+import os
+import sys
+
+import numpy as np
+
+import betest
+from paraview.simple import *
+
+mode = sys.argv[1] if len(sys.argv) > 1 else "builtin"
+remote = mode in ("clientserver", "mpi")
+if remote:
+    Connect("127.0.0.1", int(os.environ["BE_SERVER_PORT"]))
+    betest.load_plugin(globals(), remote=True)
+    GetSettingsProxy("RenderViewSettings").RemoteRenderThreshold = 0
+else:
+    betest.load_plugin(globals())
+
+W, H = 480, 360
+HULL = np.array([0.55, 0.65, 0.85])
+ph = HARDIPhantom(NumberOfFibers=60)
+fibers = OutputPort(ph, 1)
+b0 = Threshold(Input=fibers, Scalars=["CELLS", "Bundle"], LowerThreshold=0, UpperThreshold=0)
+b1 = Threshold(Input=fibers, Scalars=["CELLS", "Bundle"], LowerThreshold=1, UpperThreshold=1)
+hull = FiberHull(Input=b0)
+marked = BundleIntersection(Input=hull, Bundle=b1)
+marked.UpdatePipeline()
+bounds = marked.GetDataInformation().GetBounds()
+center = [0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]), 0.5 * (bounds[4] + bounds[5])]
+
+view = CreateRenderView()
+view.ViewSize = [W, H]
+view.OrientationAxesVisibility = 0
+view.Background = [1, 1, 1]
+try:
+    view.UseColorPaletteForBackground = 0
+except AttributeError:
+    pass
+for src, color in ((b0, [0.85, 0.1, 0.1]), (b1, [0.1, 0.7, 0.1])):
+    d = Show(src, view)
+    d.ColorArrayName = ["POINTS", ""]
+    d.AmbientColor = d.DiffuseColor = color
+    d.LineWidth = 2.0
+hd = Show(marked, view)
+hd.SetRepresentationType("Fiber Hull")
+hd.ColorArrayName = ["POINTS", ""]
+hd.AmbientColor = hd.DiffuseColor = list(HULL)
+
+view.CameraPosition = [center[0] + 15, center[1] - 110, center[2] + 80]
+view.CameraFocalPoint = center
+view.CameraViewUp = [0, 0, 1]
+view.CameraViewAngle = 30
+import paraview.simple
+paraview.simple._DisableFirstRenderCameraReset()  # keep this camera (project() relies on it)
+
+
+def project(p):
+    """Pixel (column, row from the top) of world point p for the view's camera."""
+    eye = np.array(view.CameraPosition, float)
+    f = np.array(view.CameraFocalPoint, float) - eye
+    f /= np.linalg.norm(f)
+    up = np.array(view.CameraViewUp, float)
+    right = np.cross(f, up)
+    right /= np.linalg.norm(right)
+    up = np.cross(right, f)
+    d = np.array(p, float) - eye
+    z = d.dot(f)
+    t = math.tan(math.radians(view.CameraViewAngle) / 2)
+    x = d.dot(right) / (z * t * W / H)
+    y = d.dot(up) / (z * t)
+    return int(round((x + 1) / 2 * W)), int(round((1 - y) / 2 * H))
+
+
+def shot(name):
+    Render(view)
+    path = os.path.join(betest.OUTPUT, "fiber_hull_%s_%s.png" % (name, mode))
+    SaveScreenshot(path, view, ImageResolution=[W, H])
+    return path, betest.read_png(path)[::-1]  # the PNG reader's row 0 is the bottom
+
+
+def red(img):      # bundle 0's fibers (lit: a range of reds)
+    r, g, b = img[..., 0], img[..., 1], img[..., 2]
+    return (r > 90) & (r > 2.2 * g) & (r > 2.2 * b)
+
+
+def green(img):    # bundle 1's fibers
+    r, g, b = img[..., 0], img[..., 1], img[..., 2]
+    return (g > 90) & (g > 1.8 * r) & (g > 1.8 * b)
+
+
+def hullish(img):  # the hull's blue-grey, any shade
+    r, g, b = img[..., 0], img[..., 1], img[..., 2]
+    return (b > 40) & (b > r + 15) & (b >= g) & (g > 0.8 * r)
+
+
+def frac(mask, box):
+    c0, r0, c1, r1 = box
+    return float(mask[r0:r1, c0:c1].mean())
+
+
+def disc(cx, cy, rad):
+    yy, xx = np.mgrid[0:H, 0:W]
+    return (xx - cx) ** 2 + (yy - cy) ** 2 <= rad * rad
+
+
+def report(name, **vals):
+    print(name + ": " + ", ".join("%s %.3f" % kv for kv in vals.items()), flush=True)
+
+
+# --- 1. no cutaway: the hull hides bundle 0, silhouettes drawn --------------------------------
+hd.CutawayMode = "None"
+path, img = shot("none")
+betest.compare_image(path, "fiber_hull_none", tolerance=3.0, max_bad_fraction=0.02)
+cx, cy = project(center)
+core = disc(cx, cy, 25)
+core &= ~green(img)  # bundle 1 passes in front of the hull here
+foot = hullish(img)  # where the uncut hull shows; the checks below look only there
+report("none", red_in_core=red(img)[core].mean(), hull_in_core=hullish(img)[core].mean())
+betest.check(red(img)[core].mean() < 0.01, "fibers inside the uncut hull show through")
+betest.check(hullish(img)[core].mean() > 0.8, "the hull's color is missing at its centre")
+dark = (img.max(axis=2) < 50).sum()
+hd.SilhouetteWidth = 0
+_, img0 = shot("nosil")
+dark0 = (img0.max(axis=2) < 50).sum()
+report("silhouettes", dark_px=dark, dark_px_without=dark0)
+betest.check(dark > dark0 + 300, "silhouettes add too few dark pixels: %d vs %d" % (dark, dark0))
+hd.SilhouetteWidth = 1.5
+
+# --- 2. marker: a spherical cut around a point on the hull's top -----------------------------
+top = [center[0], center[1], bounds[5]]
+hd.CutawayMode = "Marker"
+hd.MarkerPosition = top
+hd.MarkerRadius = 8
+path, img = shot("marker")
+betest.compare_image(path, "fiber_hull_marker", tolerance=3.0, max_bad_fraction=0.02)
+mx, my = project(top)
+inner, ring = disc(mx, my, 12) & foot, disc(mx, my, 60) & ~disc(mx, my, 40) & foot
+report("marker", red_inside=red(img)[inner].mean(), hull_outside=hullish(img)[ring].mean())
+betest.check(red(img)[inner].mean() > 0.15, "no fibers inside the marker's cut")
+betest.check(hullish(img)[ring].mean() > 0.6, "the hull is missing outside the marker's cut")
+
+# --- 3. view centre: a circle around the viewport centre, follows the camera -----------------
+hd.CutawayMode = "ViewCenter"
+hd.CutawayRadius = 0.2
+hd.CutawaySmoothness = 0.3
+path, img = shot("viewcenter")
+betest.compare_image(path, "fiber_hull_viewcenter", tolerance=3.0, max_bad_fraction=0.02)
+inner = disc(W / 2, H / 2, 0.15 * H) & foot
+ends = np.zeros((H, W), bool)
+for p in ([bounds[0] + 6, center[1], center[2]], [bounds[1] - 6, center[1], center[2]]):
+    ex, ey = project(p)
+    ends |= disc(ex, ey, 10)
+ends &= foot
+report("viewcenter", red_inside=red(img)[inner].mean(), hull_at_ends=hullish(img)[ends].mean())
+betest.check(red(img)[inner].mean() > 0.15, "no fibers inside the view-centre cut")
+betest.check(hullish(img)[ends].mean() > 0.8, "the hull is missing outside the view-centre cut")
+
+# --- 4. view vector: see-through where the hull faces the viewer ----------------------------
+hd.CutawayMode = "ViewVector"
+hd.FacingThreshold = 0.5
+hd.CutawaySmoothness = 0.2
+path, img = shot("viewvector")
+betest.compare_image(path, "fiber_hull_viewvector", tolerance=3.0, max_bad_fraction=0.02)
+core = disc(cx, cy, 25) & foot
+report("viewvector", red_in_core=red(img)[core].mean())
+betest.check(red(img)[core].mean() > 0.15, "no fibers where the hull faces the viewer")
+hd.FacingThreshold = 1.0
+hd.CutawaySmoothness = 0.0
+_, img1 = shot("viewvector_opaque")
+betest.check(red(img1)[core].mean() < 0.02, "FacingThreshold 1 should leave the hull opaque")
+
+# --- 5. plane: the +x side cut away, the cross-section outlined in yellow ---------------------
+hd.CutawayMode = "Plane"
+hd.PlaneOrigin = center
+hd.PlaneNormal = [1, -0.6, 0.3]  # tilted toward the camera: the cross-section shows
+path, img = shot("plane")
+betest.compare_image(path, "fiber_hull_plane", tolerance=3.0, max_bad_fraction=0.02)
+right = disc(*project([center[0] + 20, center[1], center[2]]), 12) & foot
+left = disc(*project([center[0] - 20, center[1], center[2]]), 12) & foot
+yellow = (img[..., 0] > 200) & (img[..., 1] > 200) & (img[..., 2] < 80)
+report("plane", red_cut_side=red(img)[right].mean(), hull_kept_side=hullish(img)[left].mean(),
+       yellow_px=yellow.sum())
+betest.check(red(img)[right].mean() > 0.15, "no fibers on the cut side of the plane")
+betest.check(hullish(img)[left].mean() > 0.8, "the hull is missing on the kept side of the plane")
+betest.check(yellow.sum() > 100, "no yellow cross-section outline")
+# moving the plane moves the cut: now the -x half is cut
+hd.PlaneNormal = [-1, 0.6, -0.3]
+_, img2 = shot("plane_flipped")
+betest.check(red(img2)[left].mean() > 0.15 and hullish(img2)[right].mean() > 0.8,
+             "flipping the plane normal did not flip the cut")
+
+# --- 6. intersection marking: the overlap with bundle 1 transparent, outlined light blue ------
+hd.CutawayMode = "None"
+hd.IntersectionMarking = 1
+path, img = shot("intersection")
+betest.compare_image(path, "fiber_hull_intersection", tolerance=3.0, max_bad_fraction=0.02)
+blue = (img[..., 2] > 220) & (img[..., 1] > 160) & (img[..., 0] > 100) & (img[..., 0] < 190)
+report("intersection", light_blue_px=blue.sum())
+betest.check(blue.sum() > 100, "no light-blue overlap outline")
+hd.IntersectionMarking = 0
+
+# --- 8. translucent hulls: the same image as ParaView's own Surface (depth peeling) ----------
+# Two translucent hulls (bundle 0's and bundle 1's) around their fibers, no cutaway, no
+# silhouettes: the Fiber Hull's Phong shading and ordering must match the stock Surface
+# representation, which ParaView orders with depth peeling.
+hd.CutawayMode = "None"
+hd.SilhouetteWidth = 0
+hull1 = FiberHull(Input=b1)
+h1 = Show(hull1, view)
+h1.ColorArrayName = ["POINTS", ""]
+h1.AmbientColor = h1.DiffuseColor = [0.9, 0.75, 0.4]
+h1.SetRepresentationType("Fiber Hull")
+h1.SilhouetteWidth = 0
+for d in (hd, h1):
+    d.Opacity = 0.45
+images = {}
+for rep in ("Surface", "Fiber Hull"):
+    for d in (hd, h1):
+        d.SetRepresentationType(rep)
+    path, images[rep] = shot("translucent_" + rep.replace(" ", "").lower())
+diff = np.abs(images["Surface"] - images["Fiber Hull"])
+report("translucent", mean_abs_diff_vs_surface=diff.mean(), px_over_20=(diff.max(axis=2) > 20).mean(),
+       red_visible=red(images["Fiber Hull"]).mean())
+betest.check(diff.mean() < 1.0 and (diff.max(axis=2) > 20).mean() < 0.005,
+             "translucent Fiber Hull differs from Surface: mean %.3f" % diff.mean())
+betest.check(red(images["Fiber Hull"]).mean() > 0.005, "no fibers seen through the translucent hull")
+betest.compare_image(path, "fiber_hull_translucent", tolerance=3.0, max_bad_fraction=0.02)
+
+# --- 7. moving a cutaway re-executes no filter -----------------------------------------------
+for d in (hd, h1):
+    d.Opacity = 1.0
+Hide(hull1, view)
+hd.SetRepresentationType("Fiber Hull")
+hd.SilhouetteWidth = 1.5
+if mode == "builtin":
+    executions = []
+    observed = [(p.GetClientSideObject(), p.GetClientSideObject().AddObserver(
+        "EndEvent", lambda *a: executions.append(1))) for p in (ph, b0, b1, hull, marked, hull1)]
+    hd.CutawayMode = "Marker"
+    images = []
+    for k in range(5):
+        hd.MarkerPosition = [center[0] - 20 + 10 * k, center[1], bounds[5]]
+        hd.MarkerRadius = 6 + k
+        images.append(shot("move%d" % k)[1])
+    hd.CutawayMode = "Plane"
+    hd.PlaneOrigin = [center[0] + 5, center[1], center[2]]
+    hd.SilhouetteColor = [0.3, 0, 0]
+    shot("move_plane")
+    # Holding the filters' VTK objects to the end kept the session alive into static
+    # destruction, where the IO library's adopted-array map is already gone: pvpython crashed
+    # at exit (see the report). Let go of them here.
+    for obj, tag in observed:
+        obj.RemoveObserver(tag)
+    del observed, obj
+    changed = sum(float(np.abs(images[k] - images[k - 1]).mean()) > 0.05 for k in range(1, 5))
+    print("moving the marker 5 times: %d filter executions, %d of 4 images changed" % (len(executions), changed), flush=True)
+    betest.check(len(executions) == 0, "moving a cutaway re-executed %d filters" % len(executions))
+    betest.check(changed == 4, "moving the marker did not change the image every time")
+
+# Views first, then the pipeline, so nothing outlives the session (an IO-library array that
+# lived into static destruction crashed pvpython at exit).
+for v in list(GetViews()):
+    Delete(v)
+for p in (hull1, marked, hull, b1, b0, ph):
+    Delete(p)
+betest.finish()
