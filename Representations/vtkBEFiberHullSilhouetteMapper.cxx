@@ -7,6 +7,8 @@
 #include "vtkCompositeDataDisplayAttributes.h"
 #include "vtkMatrix4x4.h"
 #include "vtkObjectFactory.h"
+#include "vtkMatrix3x3.h"
+#include "vtkOpenGLCamera.h"
 #include "vtkOpenGLFramebufferObject.h"
 #include "vtkOpenGLQuadHelper.h"
 #include "vtkOpenGLRenderWindow.h"
@@ -19,6 +21,9 @@
 #include "vtkShaderProgram.h"
 #include "vtkTextureObject.h"
 #include "vtk_glew.h"
+
+#include <algorithm>
+#include <cmath>
 
 #include "vtkBEFiberHullSilhouetteFS.h"
 
@@ -238,6 +243,13 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
     vtkOpenGLState::ScopedglDepthFunc depthFunc(ostate);
     vtkOpenGLState::ScopedglEnableDisable depthTest(ostate, GL_DEPTH_TEST);
     vtkOpenGLState::ScopedglEnableDisable blend(ostate, GL_BLEND);
+    vtkOpenGLState::ScopedglScissor scissor(ostate);
+    vtkOpenGLState::ScopedglEnableDisable scissorTest(ostate, GL_SCISSOR_TEST);
+    // Only the hull's screen rectangle (plus the line width) can hold a silhouette.
+    int rect[4] = { x0, y0, w, h };
+    this->ScreenRectangle(ren, depth, placement, rect);
+    ostate->vtkglEnable(GL_SCISSOR_TEST);
+    ostate->vtkglScissor(rect[0], rect[1], rect[2], rect[3]);
     ostate->vtkglEnable(GL_DEPTH_TEST);
     ostate->vtkglDepthMask(GL_TRUE);
     ostate->vtkglDepthFunc(GL_LEQUAL);
@@ -245,6 +257,61 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
     this->Quad->Render();
   }
   this->DepthTexture->Deactivate();
+}
+
+//------------------------------------------------------------------------------
+void vtkBEFiberHullSilhouetteMapper::ScreenRectangle(
+  vtkRenderer* ren, vtkMapper* hull, vtkMatrix4x4* placement, int rect[4])
+{
+  double b[6];
+  hull->GetBounds(b);
+  if (!(b[1] >= b[0]))
+  {
+    return;
+  }
+  vtkMatrix4x4* wcvc;
+  vtkMatrix3x3* norms;
+  vtkMatrix4x4* vcdc;
+  vtkMatrix4x4* wcdc;
+  static_cast<vtkOpenGLCamera*>(ren->GetActiveCamera())->GetKeyMatrices(ren, wcvc, norms, vcdc, wcdc);
+  const int x0 = rect[0];
+  const int y0 = rect[1];
+  const int w = rect[2];
+  const int h = rect[3];
+  double lo[2] = { 1e300, 1e300 };
+  double hi[2] = { -1e300, -1e300 };
+  for (int c = 0; c < 8; ++c)
+  {
+    double p[4] = { b[c & 1], b[2 + ((c >> 1) & 1)], b[4 + ((c >> 2) & 1)], 1.0 };
+    double q[4];
+    placement->MultiplyPoint(p, q);
+    // VTK's key matrices are transposed: display = point * WCDC
+    double d[4];
+    for (int j = 0; j < 4; ++j)
+    {
+      d[j] = q[0] * wcdc->GetElement(0, j) + q[1] * wcdc->GetElement(1, j) +
+        q[2] * wcdc->GetElement(2, j) + q[3] * wcdc->GetElement(3, j);
+    }
+    if (d[3] <= 1e-9)
+    {
+      return; // a corner behind the eye: keep the whole viewport
+    }
+    for (int k = 0; k < 2; ++k)
+    {
+      const double px = (k == 0 ? x0 : y0) + 0.5 * (d[k] / d[3] + 1.0) * (k == 0 ? w : h);
+      lo[k] = std::min(lo[k], px);
+      hi[k] = std::max(hi[k], px);
+    }
+  }
+  const double pad = this->Width + 2.0;
+  const int rx0 = std::max(x0, static_cast<int>(std::floor(lo[0] - pad)));
+  const int ry0 = std::max(y0, static_cast<int>(std::floor(lo[1] - pad)));
+  const int rx1 = std::min(x0 + w, static_cast<int>(std::ceil(hi[0] + pad)));
+  const int ry1 = std::min(y0 + h, static_cast<int>(std::ceil(hi[1] + pad)));
+  rect[0] = rx0;
+  rect[1] = ry0;
+  rect[2] = std::max(0, rx1 - rx0);
+  rect[3] = std::max(0, ry1 - ry0);
 }
 
 //------------------------------------------------------------------------------

@@ -25,6 +25,7 @@
 
 class vtkActor;
 class vtkBEFiberHullMapper;
+class vtkMatrix4x4;
 class vtkOpenGLFramebufferObject;
 class vtkOpenGLQuadHelper;
 class vtkPVLODActor;
@@ -75,6 +76,10 @@ public:
 protected:
   vtkBEFiberHullSilhouetteMapper();
   ~vtkBEFiberHullSilhouetteMapper() override;
+
+  /// The pixel rectangle (x, y, width, height; in: the viewport) that holds the hull's
+  /// bounding box on screen, grown by the line width; unchanged when a corner is behind the eye.
+  void ScreenRectangle(vtkRenderer* ren, vtkMapper* hull, vtkMatrix4x4* placement, int rect[4]);
 
   vtkPVLODActor* HullActor = nullptr;
   vtkBEFiberHullMapper* HullMapper = nullptr;

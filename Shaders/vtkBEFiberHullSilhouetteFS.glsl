@@ -28,27 +28,27 @@ float beLinear(float d)
 void main()
 {
   // Only the far side of a jump is marked (the background next to a contour, the farther
-  // surface next to a fold), so the line is beWidth pixels wide; it takes the nearer depth.
+  // surface next to a fold), so the line is about beWidth pixels wide; it takes the nearer
+  // depth. Eight directions at the full width (and at half of it for wide lines) instead of
+  // the whole disc: the pass is one texture fetch per sample on a software rasterizer.
   float dc = texture(beDepth, texCoord).r;
   float lc = dc < 1.0 ? beLinear(dc) : 0.0;
   float nearest = 1.0;
-  int r = int(ceil(beWidth));
-  for (int j = -r; j <= r; ++j)
+  const vec2 dirs[8] = vec2[8](vec2(1.0, 0.0), vec2(-1.0, 0.0), vec2(0.0, 1.0), vec2(0.0, -1.0),
+    vec2(0.7071, 0.7071), vec2(-0.7071, 0.7071), vec2(0.7071, -0.7071), vec2(-0.7071, -0.7071));
+  int rings = beWidth > 1.5 ? 2 : 1;
+  for (int k = 0; k < rings; ++k)
   {
-    for (int i = -r; i <= r; ++i)
+    float dist = k == 0 ? beWidth : 0.5 * beWidth;
+    for (int i = 0; i < 8; ++i)
     {
-      float d2 = float(i * i + j * j);
-      if (d2 == 0.0 || d2 > beWidth * beWidth + 0.25)
-      {
-        continue;
-      }
-      float dn = texture(beDepth, texCoord + vec2(float(i), float(j)) * beTexel).r;
+      float dn = texture(beDepth, texCoord + dirs[i] * dist * beTexel).r;
       if (dn >= 1.0 || dn >= dc)
       {
         continue;
       }
       // background here and hull there, or a jump larger than a slanted surface gives
-      if (dc >= 1.0 || lc - beLinear(dn) > beThreshold * lc * sqrt(d2))
+      if (dc >= 1.0 || lc - beLinear(dn) > beThreshold * lc * dist)
       {
         nearest = min(nearest, dn);
       }

@@ -1,0 +1,99 @@
+#!/usr/bin/env pvpython
+"""Fiber Hull frame time against ParaView's plain Surface representation of the same hull and
+fibers, measured in the same process, rounds interleaved (every configuration renders a frame,
+then the next round), medians over the rounds. The camera turns by one degree before every
+frame, so each frame really renders (no cached image).
+
+Scene: the phantom (--fibers fibers), the hull of bundle 0 with its Overlap against bundle 1,
+both bundles as lines; window --size (default 1024 x 1024, the paper's resolution).
+Configurations: Surface; Fiber Hull without silhouettes; Fiber Hull with silhouettes (1.5 px)
+and each cutaway mode; the ratio to Surface is printed for each.
+
+    pvpython Testing/Benchmarks/bench_fiber_hull.py --plugin BUILD/lib/paraview-5.11/plugins/BundleExplorer/BundleExplorer.so
+"""
+import argparse
+import statistics
+import time
+
+from paraview.simple import *
+
+ap = argparse.ArgumentParser()
+ap.add_argument("--plugin", required=True)
+ap.add_argument("--fibers", type=int, default=400)
+ap.add_argument("--size", type=int, nargs=2, default=[1024, 1024])
+ap.add_argument("--rounds", type=int, default=15)
+args = ap.parse_args()
+LoadPlugin(args.plugin, remote=False, ns=globals())
+
+ph = HARDIPhantom(NumberOfFibers=args.fibers)
+fibers = OutputPort(ph, 1)
+b0 = Threshold(Input=fibers, Scalars=["CELLS", "Bundle"], LowerThreshold=0, UpperThreshold=0)
+b1 = Threshold(Input=fibers, Scalars=["CELLS", "Bundle"], LowerThreshold=1, UpperThreshold=1)
+marked = BundleIntersection(Input=FiberHull(Input=b0), Bundle=b1)
+marked.UpdatePipeline()
+info = marked.GetDataInformation()
+b = info.GetBounds()
+center = [(b[0] + b[1]) / 2, (b[2] + b[3]) / 2, (b[4] + b[5]) / 2]
+
+view = CreateRenderView()
+view.ViewSize = args.size
+view.OrientationAxesVisibility = 0
+fd = Show(fibers, view)
+fd.ColorArrayName = ["CELLS", "Bundle"]
+hd = Show(marked, view)
+hd.ColorArrayName = ["POINTS", ""]
+view.CameraPosition = [center[0] + 15, center[1] - 110, center[2] + 80]
+view.CameraFocalPoint = center
+view.CameraViewUp = [0, 0, 1]
+Render(view)
+print("hull: %d points, %d cells; fibers: %d points; window %dx%d"
+      % (info.GetNumberOfPoints(), info.GetNumberOfCells(), fibers.GetDataInformation().GetNumberOfPoints(),
+         args.size[0], args.size[1]), flush=True)
+
+configs = [
+    ("Surface", dict(rep="Surface")),
+    ("Fiber Hull, no silhouettes", dict(rep="Fiber Hull", SilhouetteWidth=0, CutawayMode="None")),
+    ("Fiber Hull, silhouettes", dict(rep="Fiber Hull", SilhouetteWidth=1.5, CutawayMode="None")),
+    ("Marker", dict(rep="Fiber Hull", SilhouetteWidth=1.5, CutawayMode="Marker",
+                    MarkerPosition=[center[0], center[1], b[5]], MarkerRadius=8)),
+    ("ViewCenter", dict(rep="Fiber Hull", SilhouetteWidth=1.5, CutawayMode="ViewCenter")),
+    ("ViewVector", dict(rep="Fiber Hull", SilhouetteWidth=1.5, CutawayMode="ViewVector")),
+    ("Plane", dict(rep="Fiber Hull", SilhouetteWidth=1.5, CutawayMode="Plane", PlaneOrigin=center)),
+    ("Plane + intersection marking", dict(rep="Fiber Hull", SilhouetteWidth=1.5, CutawayMode="Plane",
+                                          PlaneOrigin=center, IntersectionMarking=1)),
+]
+
+
+def apply(cfg):
+    hd.SetRepresentationType(cfg["rep"])
+    for k, v in cfg.items():
+        if k != "rep":
+            setattr(hd, k, v)
+    if "IntersectionMarking" not in cfg and cfg["rep"] == "Fiber Hull":
+        hd.IntersectionMarking = 0
+
+
+times = {name: [] for name, _ in configs}
+for name, cfg in configs:  # warm-up: shaders compiled, buffers built
+    apply(cfg)
+    Render(view)
+    Render(view)
+cam = GetActiveCamera()
+for r in range(args.rounds):
+    for name, cfg in configs:
+        apply(cfg)
+        Render(view)  # settle the switch outside the timing
+        cam.Azimuth(1.0)
+        t = time.perf_counter()
+        Render(view)
+        times[name].append(time.perf_counter() - t)
+
+base = statistics.median(times["Surface"])
+print("%-32s %10s %8s" % ("configuration", "median ms", "ratio"))
+for name, _ in configs:
+    m = statistics.median(times[name])
+    print("%-32s %10.1f %8.2f" % (name, 1000 * m, m / base), flush=True)
+for v in list(GetViews()):
+    Delete(v)
+for p in list(GetSources().values()):
+    Delete(p)
