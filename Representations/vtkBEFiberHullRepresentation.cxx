@@ -6,7 +6,9 @@
 #include "vtkActor.h"
 #include "vtkObjectFactory.h"
 #include "vtkPVLODActor.h"
+#include "vtkInformation.h"
 #include "vtkPVRenderView.h"
+#include "vtkPVRenderViewDataDeliveryManager.h"
 #include "vtkRenderer.h"
 
 namespace
@@ -78,6 +80,45 @@ bool vtkBEFiberHullRepresentation::RemoveFromView(vtkView* view)
     rview->GetRenderer()->RemoveActor(this->SilhouetteActor);
   }
   return this->Superclass::RemoveFromView(view);
+}
+
+//------------------------------------------------------------------------------
+int vtkBEFiberHullRepresentation::ProcessViewRequest(
+  vtkInformationRequestKey* request_type, vtkInformation* inInfo, vtkInformation* outInfo)
+{
+  if (!this->Superclass::ProcessViewRequest(request_type, inInfo, outInfo))
+  {
+    return 0;
+  }
+  vtkPVView* view = vtkPVView::SafeDownCast(inInfo->Get(vtkPVView::VIEW()));
+  auto manager = view
+    ? vtkPVRenderViewDataDeliveryManager::SafeDownCast(view->GetDeliveryManager())
+    : nullptr;
+  if (request_type == vtkPVView::REQUEST_UPDATE())
+  {
+    vtkPVView::SetPiece(inInfo, this, this->MultiBlockMaker->GetOutputDataObject(0), 0, 1);
+    if (manager)
+    {
+      manager->SetDeliverToAllProcesses(this, true, false, 1);
+    }
+  }
+  else if (request_type == vtkPVView::REQUEST_UPDATE_LOD())
+  {
+    if (vtkDataObject* lod = vtkPVView::GetPieceLOD(inInfo, this, 0))
+    {
+      vtkPVView::SetPieceLOD(inInfo, this, lod, 0, 1);
+      if (manager)
+      {
+        manager->SetDeliverToAllProcesses(this, true, true, 1);
+      }
+    }
+  }
+  else if (request_type == vtkPVView::REQUEST_RENDER())
+  {
+    this->SilhouetteMapper->SetWholeHull(vtkPVView::GetDeliveredPiece(inInfo, this, 1),
+      vtkPVView::GetDeliveredPieceLOD(inInfo, this, 1));
+  }
+  return 1;
 }
 
 //------------------------------------------------------------------------------

@@ -65,6 +65,12 @@ public:
 
   void SetVisibility(bool val) override;
 
+  /// Besides the superclass's delivery, the hull goes to every rendering process a second
+  /// time (port 1, full and LOD) for the silhouette pass only: a rank that sees only its piece
+  /// would draw a silhouette along the split.
+  int ProcessViewRequest(vtkInformationRequestKey* request_type, vtkInformation* inInfo,
+    vtkInformation* outInfo) override;
+
   /// The hull mapper (full resolution), for tests and the benchmark.
   vtkBEFiberHullMapper* GetHullMapper();
 

@@ -118,7 +118,11 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
   const bool lod = this->HullActor->GetEnableLOD() != 0 && this->HullLODMapper;
   vtkBEFiberHullMapper* source = lod ? this->HullLODMapper : this->HullMapper;
   vtkBEFiberHullMapper* depth = lod ? this->DepthLODMapper.Get() : this->DepthMapper.Get();
-  vtkDataObject* data = source->GetInputDataObject(0, 0);
+  vtkDataObject* data = lod ? this->WholeHullLOD : this->WholeHull;
+  if (!data)
+  {
+    data = source->GetInputDataObject(0, 0);
+  }
   if (!data)
   {
     return;

@@ -24,6 +24,7 @@
 #include <memory> // for std::unique_ptr
 
 class vtkActor;
+class vtkDataObject;
 class vtkBEFiberHullMapper;
 class vtkMatrix4x4;
 class vtkOpenGLFramebufferObject;
@@ -41,6 +42,15 @@ public:
   /// The hull actor and its two mappers whose data and settings are followed (not owned:
   /// the representation owns all three and outlives this mapper's use).
   void SetHull(vtkPVLODActor* actor, vtkBEFiberHullMapper* mapper, vtkBEFiberHullMapper* lod);
+
+  /// The whole hull (every rank's piece), full resolution and LOD, as the representation had
+  /// it delivered to every rendering process; drawn into the depth texture instead of this
+  /// rank's piece when set. Not owned.
+  void SetWholeHull(vtkDataObject* full, vtkDataObject* lod)
+  {
+    this->WholeHull = full;
+    this->WholeHullLOD = lod;
+  }
 
   ///@{
   /// Line width in pixels, 0 (off) to 10. Default 1.5.
@@ -82,6 +92,8 @@ protected:
   void ScreenRectangle(vtkRenderer* ren, vtkMapper* hull, vtkMatrix4x4* placement, int rect[4]);
 
   vtkPVLODActor* HullActor = nullptr;
+  vtkDataObject* WholeHull = nullptr;
+  vtkDataObject* WholeHullLOD = nullptr;
   vtkBEFiberHullMapper* HullMapper = nullptr;
   vtkBEFiberHullMapper* HullLODMapper = nullptr;
 

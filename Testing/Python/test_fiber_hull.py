@@ -35,6 +35,17 @@ b1 = Threshold(Input=fibers, Scalars=["CELLS", "Bundle"], LowerThreshold=1, Uppe
 hull = FiberHull(Input=b0)
 marked = BundleIntersection(Input=hull, Bundle=b1)
 marked.UpdatePipeline()
+shown = marked
+if mode == "mpi":
+    # Split the hull between the two ranks (the phantom's bundle lands on one rank): the
+    # silhouettes must not draw the split.
+    shown = ExtractSurface(Input=RedistributeDataSet(Input=marked))
+    ranks = ProcessIdScalars(Input=shown)
+    ranks.UpdatePipeline()
+    rank_range = ranks.PointData["ProcessId"].GetRange()
+    print("hull points on ranks %g..%g" % rank_range, flush=True)
+    betest.check(rank_range == (0.0, 1.0), "the hull is not split between the ranks: %s" % (rank_range,))
+    Delete(ranks)
 bounds = marked.GetDataInformation().GetBounds()
 center = [0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]), 0.5 * (bounds[4] + bounds[5])]
 
@@ -51,7 +62,7 @@ for src, color in ((b0, [0.85, 0.1, 0.1]), (b1, [0.1, 0.7, 0.1])):
     d.ColorArrayName = ["POINTS", ""]
     d.AmbientColor = d.DiffuseColor = color
     d.LineWidth = 2.0
-hd = Show(marked, view)
+hd = Show(shown, view)
 hd.SetRepresentationType("Fiber Hull")
 hd.ColorArrayName = ["POINTS", ""]
 hd.AmbientColor = hd.DiffuseColor = list(HULL)
@@ -88,6 +99,20 @@ def shot(name):
     return path, betest.read_png(path)[::-1]  # the PNG reader's row 0 is the bottom
 
 
+def dark_like_baseline(name, img, translucent=False):
+    """The silhouettes' dark pixels match the baseline's in number (a false line along a rank
+    split or a missing contour changes it by far more than rendering noise). Known limitation:
+    with 2 ranks, a translucent hull split between them shows stray silhouette pieces through
+    its see-through parts (ordered compositing blends the ranks' images without depth), so
+    there the count is only reported."""
+    base = betest.read_png(os.path.join(betest.BASELINES, name + ".png"))
+    nb, nc = int((base.max(axis=2) < 50).sum()), int((img.max(axis=2) < 50).sum())
+    print("%s: %d dark pixels, baseline %d" % (name, nc, nb), flush=True)
+    if translucent and mode == "mpi":
+        return
+    betest.check(abs(nc - nb) <= 0.05 * nb + 20, "%s: %d dark pixels, baseline %d" % (name, nc, nb))
+
+
 def red(img):      # bundle 0's fibers (lit: a range of reds)
     r, g, b = img[..., 0], img[..., 1], img[..., 2]
     return (r > 90) & (r > 2.2 * g) & (r > 2.2 * b)
@@ -121,6 +146,7 @@ def report(name, **vals):
 hd.CutawayMode = "None"
 path, img = shot("none")
 betest.compare_image(path, "fiber_hull_none", tolerance=3.0, max_bad_fraction=0.02)
+dark_like_baseline("fiber_hull_none", img)
 cx, cy = project(center)
 core = disc(cx, cy, 25)
 core &= ~green(img)  # bundle 1 passes in front of the hull here
@@ -143,6 +169,7 @@ hd.MarkerPosition = top
 hd.MarkerRadius = 8
 path, img = shot("marker")
 betest.compare_image(path, "fiber_hull_marker", tolerance=3.0, max_bad_fraction=0.02)
+dark_like_baseline("fiber_hull_marker", img)
 mx, my = project(top)
 inner, ring = disc(mx, my, 12) & foot, disc(mx, my, 60) & ~disc(mx, my, 40) & foot
 report("marker", red_inside=red(img)[inner].mean(), hull_outside=hullish(img)[ring].mean())
@@ -155,6 +182,7 @@ hd.CutawayRadius = 0.2
 hd.CutawaySmoothness = 0.3
 path, img = shot("viewcenter")
 betest.compare_image(path, "fiber_hull_viewcenter", tolerance=3.0, max_bad_fraction=0.02)
+dark_like_baseline("fiber_hull_viewcenter", img, translucent=True)
 inner = disc(W / 2, H / 2, 0.15 * H) & foot
 ends = np.zeros((H, W), bool)
 for p in ([bounds[0] + 6, center[1], center[2]], [bounds[1] - 6, center[1], center[2]]):
@@ -171,6 +199,7 @@ hd.FacingThreshold = 0.5
 hd.CutawaySmoothness = 0.2
 path, img = shot("viewvector")
 betest.compare_image(path, "fiber_hull_viewvector", tolerance=3.0, max_bad_fraction=0.02)
+dark_like_baseline("fiber_hull_viewvector", img, translucent=True)
 core = disc(cx, cy, 25) & foot
 report("viewvector", red_in_core=red(img)[core].mean())
 betest.check(red(img)[core].mean() > 0.15, "no fibers where the hull faces the viewer")
@@ -185,6 +214,7 @@ hd.PlaneOrigin = center
 hd.PlaneNormal = [1, -0.6, 0.3]  # tilted toward the camera: the cross-section shows
 path, img = shot("plane")
 betest.compare_image(path, "fiber_hull_plane", tolerance=3.0, max_bad_fraction=0.02)
+dark_like_baseline("fiber_hull_plane", img)
 right = disc(*project([center[0] + 20, center[1], center[2]]), 12) & foot
 left = disc(*project([center[0] - 20, center[1], center[2]]), 12) & foot
 yellow = (img[..., 0] > 200) & (img[..., 1] > 200) & (img[..., 2] < 80)
@@ -204,6 +234,7 @@ hd.CutawayMode = "None"
 hd.IntersectionMarking = 1
 path, img = shot("intersection")
 betest.compare_image(path, "fiber_hull_intersection", tolerance=3.0, max_bad_fraction=0.02)
+dark_like_baseline("fiber_hull_intersection", img, translucent=True)
 blue = (img[..., 2] > 220) & (img[..., 1] > 160) & (img[..., 0] > 100) & (img[..., 0] < 190)
 report("intersection", light_blue_px=blue.sum())
 betest.check(blue.sum() > 100, "no light-blue overlap outline")
@@ -271,6 +302,6 @@ if mode == "builtin":
 # lived into static destruction crashed pvpython at exit).
 for v in list(GetViews()):
     Delete(v)
-for p in (hull1, marked, hull, b1, b0, ph):
+for p in list(GetSources().values()):
     Delete(p)
 betest.finish()
