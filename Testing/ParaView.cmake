@@ -86,3 +86,8 @@ be_add_test(clientserver_fiber_hull clientserver 240 ${be_harness}/clientserver.
 if(BE_MPIEXEC)
   be_add_test(mpi_fiber_hull mpi 300 ${be_harness}/clientserver.sh 2 ${be_py}/test_fiber_hull.py mpi)
 endif()
+if(BE_PARAVIEW)
+  # the Qt client with the Fiber Hull panel; the whole screen is saved for review
+  be_add_test(gui_fiber_hull pvpython 180 ${be_harness}/gui_shot.sh ${be_py}/test_gui_fiber_hull.py ${be_out}/gui_fiber_hull_screen.png)
+  set_tests_properties(gui_fiber_hull PROPERTIES ENVIRONMENT "${be_env};BE_GUI_SEARCH=plane")
+endif()
