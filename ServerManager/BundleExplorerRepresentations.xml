@@ -197,6 +197,13 @@
         outline. Every property here is a shader parameter: changing it re-executes no filter.
       </Documentation>
 
+      <InputProperty name="DummyInput" is_internal="1">
+        <Documentation>
+          The representation's input again, only so that the plane and marker widgets in the
+          panel know the data's bounds (linked to Input by the geometry representation).
+        </Documentation>
+      </InputProperty>
+
       <IntVectorProperty name="CutawayMode" command="SetCutawayMode"
                          number_of_elements="1" default_values="0">
         <EnumerationDomain name="enum">
@@ -401,6 +408,9 @@
       <SubProxy>
         <Proxy name="FiberHullRepresentation" proxygroup="representations"
                proxyname="BEFiberHullRepresentation" />
+        <LinkProperties>
+          <Property name="DummyInput" with_property="Input" />
+        </LinkProperties>
         <ShareProperties subproxy="SurfaceRepresentation">
           <Exception name="Input" />
           <Exception name="Visibility" />
@@ -444,6 +454,7 @@
           <PropertyGroup label="Hull Cutting Plane" panel_widget="InteractivePlane">
             <Property function="Origin" name="PlaneOrigin" />
             <Property function="Normal" name="PlaneNormal" />
+            <Property function="Input" name="DummyInput" />
             <Hints>
               <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
                                        property="Representation" value="Fiber Hull" />

@@ -240,6 +240,22 @@ report("intersection", light_blue_px=blue.sum())
 betest.check(blue.sum() > 100, "no light-blue overlap outline")
 hd.IntersectionMarking = 0
 
+# --- 9. depth against streamtubes: bundle 0 as Streamtubes shows only through the marker cut ---
+# (pixel checks only, no baseline: the Streamtubes representation has its own tests)
+fd0 = GetDisplayProperties(b0, view)
+fd0.SetRepresentationType("Streamtubes")
+fd0.TubeRadius = 0.4
+hd.CutawayMode = "Marker"
+hd.MarkerPosition = top
+hd.MarkerRadius = 8
+_, img = shot("streamtubes_marker")
+inner = disc(mx, my, 12) & foot
+core = disc(cx, cy + 25, 12) & foot & ~green(img)  # below the cut, on the hull's side
+report("streamtubes", red_inside_cut=red(img)[inner].mean(), red_elsewhere=red(img)[core].mean())
+betest.check(red(img)[inner].mean() > 0.15, "no streamtubes inside the marker's cut")
+betest.check(red(img)[core].mean() < 0.01, "streamtubes inside the hull show outside the cut")
+fd0.SetRepresentationType("Surface")
+
 # --- 8. translucent hulls: the same image as ParaView's own Surface (depth peeling) ----------
 # Two translucent hulls (bundle 0's and bundle 1's) around their fibers, no cutaway, no
 # silhouettes: the Fiber Hull's Phong shading and ordering must match the stock Surface
