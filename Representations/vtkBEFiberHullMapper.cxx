@@ -69,6 +69,10 @@ void vtkBEFiberHullMapper::SetOverlapArrayName(const char* name)
 //------------------------------------------------------------------------------
 bool vtkBEFiberHullMapper::NeedsTranslucency() const
 {
+  if (this->DitheredTransparency)
+  {
+    return false;
+  }
   if (this->IntersectionMarking && this->IntersectionOpacity > 0.0 &&
     this->IntersectionOpacity < 1.0)
   {
@@ -110,6 +114,7 @@ void vtkBEFiberHullMapper::CopyHullSettings(vtkBEFiberHullMapper* o)
   this->SetIntersectionColor(
     o->IntersectionColor[0], o->IntersectionColor[1], o->IntersectionColor[2]);
   this->SetIntersectionWidth(o->IntersectionWidth);
+  this->SetDitheredTransparency(o->DitheredTransparency);
 }
 
 //------------------------------------------------------------------------------
@@ -133,4 +138,5 @@ void vtkBEFiberHullMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "OverlapArrayName: " << this->OverlapArrayName << "\n";
   os << indent << "IntersectionOpacity: " << this->IntersectionOpacity << "\n";
   os << indent << "IntersectionWidth: " << this->IntersectionWidth << "\n";
+  os << indent << "DitheredTransparency: " << this->DitheredTransparency << "\n";
 }

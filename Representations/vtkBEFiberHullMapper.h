@@ -152,6 +152,15 @@ public:
   ///@}
 
   ///@{
+  /// Dithered (screen-door) instead of blended partial opacity of cutaways and intersection
+  /// marking: a fragment is kept where its opacity exceeds a 4x4 ordered-dither threshold, so
+  /// the hull stays in the opaque pass (no depth peeling, much faster on software renderers)
+  /// at the price of a stipple pattern. Default off.
+  void SetDitheredTransparency(bool on) { this->DitheredTransparency = on; }
+  bool GetDitheredTransparency() const { return this->DitheredTransparency; }
+  ///@}
+
+  ///@{
   /// Fragments whose cutaway opacity factor is below this are dropped. 0 (default) for
   /// drawing; the silhouette pass's depth image uses 0.5, so that silhouettes follow what
   /// is seen rather than faded-out surface. Not copied by CopyHullSettings.
@@ -194,6 +203,7 @@ protected:
   double IntersectionColor[3] = { 0.55, 0.8, 1.0 };
   double IntersectionWidth = 3.0;
   double AlphaCut = 0.0;
+  bool DitheredTransparency = false;
   vtkTimeStamp OverlapTime;
 
 private:

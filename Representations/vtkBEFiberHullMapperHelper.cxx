@@ -208,6 +208,7 @@ void vtkBEFiberHullMapperHelper::SetMapperShaderParameters(
   setf("bePlaneWidth", p->GetPlaneOutlineWidth());
   setf("beCutOpacity", p->GetCutawayOpacity());
   setf("beAlphaCut", p->GetAlphaCut());
+  seti("beDither", p->GetDitheredTransparency() ? 1 : 0);
   seti("beMarkOverlap", p->GetIntersectionMarking() ? 1 : 0);
   set3("beOverlapColor", p->GetIntersectionColor());
   setf("beOverlapOpacity", p->GetIntersectionOpacity());

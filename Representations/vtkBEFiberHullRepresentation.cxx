@@ -230,6 +230,11 @@ void vtkBEFiberHullRepresentation::SetIntersectionWidth(double w)
   BE_HULL_FORWARD(SetIntersectionWidth(w));
 }
 
+void vtkBEFiberHullRepresentation::SetDitheredTransparency(bool on)
+{
+  BE_HULL_FORWARD(SetDitheredTransparency(on));
+}
+
 void vtkBEFiberHullRepresentation::SetSilhouetteWidth(double w)
 {
   this->SilhouetteMapper->SetWidth(w);

@@ -53,6 +53,7 @@ public:
   void SetIntersectionOpacity(double a);
   void SetIntersectionColor(double r, double g, double b);
   void SetIntersectionWidth(double w);
+  void SetDitheredTransparency(bool on);
   ///@}
 
   ///@{

@@ -329,6 +329,18 @@
       </DoubleVectorProperty>
 
 
+      <IntVectorProperty name="DitheredTransparency" command="SetDitheredTransparency"
+                         number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          Draws the partial opacity of cutaways (soft edges, ViewVector, CutawayOpacity) and of
+          intersection marking as a 4x4 screen-door pattern instead of blending: the hull then
+          stays opaque for ParaView (no depth peeling), which is several times faster on
+          software rendering, at the price of a stipple pattern. The hull's own Opacity is
+          still blended. Default off.
+        </Documentation>
+      </IntVectorProperty>
+
       <DoubleVectorProperty name="SilhouetteWidth" command="SetSilhouetteWidth"
                             number_of_elements="1" default_values="1.5">
         <DoubleRangeDomain name="range" min="0" max="10" />
@@ -420,6 +432,7 @@
           <PropertyGroup label="Fiber Hull">
             <Property name="CutawayMode" />
             <Property name="CutawayOpacity" />
+            <Property name="DitheredTransparency" />
             <Property name="SilhouetteWidth" />
             <Property name="SilhouetteColor" />
             <Property name="SilhouetteDepthThreshold" panel_visibility="advanced" />

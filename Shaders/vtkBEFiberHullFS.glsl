@@ -22,6 +22,9 @@ uniform float bePlaneWidth;     // pixels
 uniform float bePlaneMaxWorld;  // cap of the outline band in world units
 uniform float beCutOpacity;
 uniform float beAlphaCut;       // drop fragments fainter than this (silhouette depth pass)
+uniform int beDither;           // screen-door instead of blended partial opacity
+const float beBayer[16] = float[16](0.0, 8.0, 2.0, 10.0, 12.0, 4.0, 14.0, 6.0,
+                                    3.0, 11.0, 1.0, 9.0, 15.0, 7.0, 13.0, 5.0);
 uniform int beParallel;
 uniform int beMarkOverlap;
 uniform vec3 beOverlapColor;
@@ -109,5 +112,17 @@ uniform float beOverlapWidth;   // pixels
         discard;
       }
     }
-    gl_FragData[0].a *= beAlpha;
+    if (beDither != 0 && beAlphaCut <= 0.0)
+    {
+      // ordered dither: keep the fragment where its opacity beats the pixel's threshold
+      ivec2 q = ivec2(mod(gl_FragCoord.xy, 4.0));
+      if (beAlpha < (beBayer[q.y * 4 + q.x] + 0.5) / 16.0)
+      {
+        discard;
+      }
+    }
+    else
+    {
+      gl_FragData[0].a *= beAlpha;
+    }
   }

@@ -7,7 +7,9 @@ frame, so each frame really renders (no cached image).
 Scene: the phantom (--fibers fibers), the hull of bundle 0 with its Overlap against bundle 1,
 both bundles as lines; window --size (default 1024 x 1024, the paper's resolution).
 Configurations: Surface; Fiber Hull without silhouettes; Fiber Hull with silhouettes (1.5 px)
-and each cutaway mode; the ratio to Surface is printed for each.
+and each cutaway mode, the translucent ones also with DitheredTransparency; translucent
+Surface for scale (what depth peeling costs ParaView's own representation); the ratio to
+Surface is printed for each.
 
     pvpython Testing/Benchmarks/bench_fiber_hull.py --plugin BUILD/lib/paraview-5.11/plugins/BundleExplorer/BundleExplorer.so
 """
@@ -61,13 +63,23 @@ configs = [
     ("Plane", dict(rep="Fiber Hull", SilhouetteWidth=1.5, CutawayMode="Plane", PlaneOrigin=center)),
     ("Plane + intersection marking", dict(rep="Fiber Hull", SilhouetteWidth=1.5, CutawayMode="Plane",
                                           PlaneOrigin=center, IntersectionMarking=1)),
+    ("ViewCenter, dithered", dict(rep="Fiber Hull", SilhouetteWidth=1.5, CutawayMode="ViewCenter",
+                                  DitheredTransparency=1)),
+    ("ViewVector, dithered", dict(rep="Fiber Hull", SilhouetteWidth=1.5, CutawayMode="ViewVector",
+                                  DitheredTransparency=1)),
+    ("Plane + marking, dithered", dict(rep="Fiber Hull", SilhouetteWidth=1.5, CutawayMode="Plane",
+                                       PlaneOrigin=center, IntersectionMarking=1, DitheredTransparency=1)),
+    ("Surface, Opacity 0.6 (for scale)", dict(rep="Surface", Opacity=0.6)),
 ]
 
 
 def apply(cfg):
     hd.SetRepresentationType(cfg["rep"])
+    hd.Opacity = cfg.get("Opacity", 1.0)
+    if cfg["rep"] == "Fiber Hull":
+        hd.DitheredTransparency = cfg.get("DitheredTransparency", 0)
     for k, v in cfg.items():
-        if k != "rep":
+        if k not in ("rep", "Opacity", "DitheredTransparency"):
             setattr(hd, k, v)
     if "IntersectionMarking" not in cfg and cfg["rep"] == "Fiber Hull":
         hd.IntersectionMarking = 0

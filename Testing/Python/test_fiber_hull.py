@@ -203,6 +203,13 @@ dark_like_baseline("fiber_hull_viewvector", img, translucent=True)
 core = disc(cx, cy, 25) & foot
 report("viewvector", red_in_core=red(img)[core].mean())
 betest.check(red(img)[core].mean() > 0.15, "no fibers where the hull faces the viewer")
+# dithered instead of blended: the same cut, the fibers show as much
+hd.DitheredTransparency = 1
+_, imgd = shot("viewvector_dithered")
+report("viewvector dithered", red_in_core=red(imgd)[core].mean())
+betest.check(abs(red(imgd)[core].mean() - red(img)[core].mean()) < 0.15,
+             "dithered view-vector cut shows %.3f fibers, blended %.3f" % (red(imgd)[core].mean(), red(img)[core].mean()))
+hd.DitheredTransparency = 0
 hd.FacingThreshold = 1.0
 hd.CutawaySmoothness = 0.0
 _, img1 = shot("viewvector_opaque")

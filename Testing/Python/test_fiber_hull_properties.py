@@ -29,6 +29,7 @@ props = {
     "IntersectionOpacity": (0.5, (0, 1), 0.2),
     "IntersectionColor": ([0.0, 1.0, 1.0], (0, 1), [0.55, 0.8, 1.0]),
     "IntersectionWidth": (1.0, (0, 20), 3.0),
+    "DitheredTransparency": (1, None, 0),
 }
 
 ph = HARDIPhantom(NumberOfFibers=30)
