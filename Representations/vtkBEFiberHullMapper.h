@@ -175,6 +175,15 @@ public:
   /// Copies every cutaway and marking setting from another hull mapper.
   void CopyHullSettings(vtkBEFiberHullMapper* other);
 
+  ///@{
+  /// How often this mapper's helpers generated shader code and built vertex buffers (for
+  /// tests: a cutaway change must change neither).
+  int GetShaderBuilds() const { return this->ShaderBuilds; }
+  int GetBufferBuilds() const { return this->BufferBuilds; }
+  void CountShaderBuild() { ++this->ShaderBuilds; }
+  void CountBufferBuild() { ++this->BufferBuilds; }
+  ///@}
+
   /// When the overlap upload settings last changed (helpers rebuild their buffers after it).
   vtkMTimeType GetOverlapTime() const { return this->OverlapTime.GetMTime(); }
 
@@ -204,6 +213,8 @@ protected:
   double IntersectionWidth = 3.0;
   double AlphaCut = 0.0;
   bool DitheredTransparency = false;
+  int ShaderBuilds = 0;
+  int BufferBuilds = 0;
   vtkTimeStamp OverlapTime;
 
 private:

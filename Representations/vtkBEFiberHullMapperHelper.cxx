@@ -96,6 +96,7 @@ void vtkBEFiberHullMapperHelper::ReplaceShaderValues(
     return;
   }
 
+  this->GetHullParent()->CountShaderBuild();
   std::string VS = shaders[vtkShader::Vertex]->GetSource();
   std::string FS = shaders[vtkShader::Fragment]->GetSource();
 
@@ -351,6 +352,10 @@ void vtkBEFiberHullMapperHelper::BuildBufferObjects(vtkRenderer* ren, vtkActor* 
   // Upload the overlap attribute when marking is on and some block has the array; every block
   // then gets one (all blocks share one VBO per attribute, aligned with vertexMC).
   vtkBEFiberHullMapper* parent = this->GetHullParent();
+  if (parent)
+  {
+    parent->CountBufferBuild();
+  }
   this->UploadOverlap = false;
   if (parent && parent->GetIntersectionMarking() && parent->GetOverlapArrayName()[0])
   {

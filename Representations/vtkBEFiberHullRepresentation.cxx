@@ -139,6 +139,17 @@ void vtkBEFiberHullRepresentation::UpdateTranslucency()
 }
 
 //------------------------------------------------------------------------------
+int vtkBEFiberHullRepresentation::GetShaderBuilds()
+{
+  return Hull(this->Mapper)->GetShaderBuilds();
+}
+
+int vtkBEFiberHullRepresentation::GetBufferBuilds()
+{
+  return Hull(this->Mapper)->GetBufferBuilds();
+}
+
+//------------------------------------------------------------------------------
 vtkBEFiberHullMapper* vtkBEFiberHullRepresentation::GetHullMapper()
 {
   return Hull(this->Mapper);

@@ -72,6 +72,13 @@ public:
   int ProcessViewRequest(vtkInformationRequestKey* request_type, vtkInformation* inInfo,
     vtkInformation* outInfo) override;
 
+  ///@{
+  /// Shader-code generations and vertex-buffer builds of the full-resolution hull mapper so
+  /// far (on the rendering process). For tests.
+  int GetShaderBuilds();
+  int GetBufferBuilds();
+  ///@}
+
   /// The hull mapper (full resolution), for tests and the benchmark.
   vtkBEFiberHullMapper* GetHullMapper();
 

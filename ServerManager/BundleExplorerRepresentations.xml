@@ -410,6 +410,22 @@
           Width of the overlap outline in pixels (0 turns it off). Default 3.
         </Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="ShaderBuilds" command="GetShaderBuilds" information_only="1"
+                         number_of_elements="1" default_values="0" panel_visibility="never">
+        <SimpleIntInformationHelper />
+        <Documentation>
+          How often the hull's shaders were generated on the rendering process (for tests:
+          moving a cutaway must not change it).
+        </Documentation>
+      </IntVectorProperty>
+
+      <IntVectorProperty name="BufferBuilds" command="GetBufferBuilds" information_only="1"
+                         number_of_elements="1" default_values="0" panel_visibility="never">
+        <SimpleIntInformationHelper />
+        <Documentation>
+          How often the hull's vertex buffers were built on the rendering process (for tests).
+        </Documentation>
+      </IntVectorProperty>
       <!-- End of BEFiberHullRepresentation -->
     </RepresentationProxy>
 
@@ -492,6 +508,8 @@
                                        property="Representation" value="Fiber Hull" />
             </Hints>
           </PropertyGroup>
+          <Property name="ShaderBuilds" panel_visibility="never" />
+          <Property name="BufferBuilds" panel_visibility="never" />
         </ExposedProperties>
       </SubProxy>
     </Extension>

@@ -290,12 +290,38 @@ betest.check(diff.mean() < 1.0 and (diff.max(axis=2) > 20).mean() < 0.005,
 betest.check(red(images["Fiber Hull"]).mean() > 0.005, "no fibers seen through the translucent hull")
 betest.compare_image(path, "fiber_hull_translucent", tolerance=3.0, max_bad_fraction=0.02)
 
-# --- 7. moving a cutaway re-executes no filter -----------------------------------------------
+# --- 7. moving a cutaway re-executes no filter, rebuilds no shader or buffer -----------------
 for d in (hd, h1):
     d.Opacity = 1.0
 Hide(hull1, view)
 hd.SetRepresentationType("Fiber Hull")
 hd.SilhouetteWidth = 1.5
+
+
+def builds():
+    hd.UpdatePropertyInformation()
+    return hd.GetProperty("ShaderBuilds").GetData(), hd.GetProperty("BufferBuilds").GetData()
+
+
+# moving a cutaway rebuilds no shader and no buffer (the counters are read from the local
+# rendering process: builtin and pvbatch; the client of a server renders nothing)
+hd.CutawayMode = "Marker"
+shot("builds_before")
+before = builds()
+for k in range(3):
+    hd.MarkerPosition = [center[0] - 10 + 10 * k, center[1], bounds[5]]
+    hd.MarkerRadius = 5 + k
+    shot("builds%d" % k)
+hd.CutawayMode = "Plane"
+hd.PlaneOrigin = [center[0] + 3, center[1], center[2]]
+hd.PlaneNormal = [1, 0.2, 0]
+shot("builds_plane")
+after = builds()
+print("shader generations, buffer builds before %s, after moving marker and plane %s" % (before, after), flush=True)
+if not remote:
+    betest.check(before[0] > 0 and before[1] > 0, "the build counters do not count: %s" % (before,))
+    betest.check(after == before, "moving a cutaway rebuilt shaders or buffers: %s -> %s" % (before, after))
+
 if mode == "builtin":
     executions = []
     observed = [(p.GetClientSideObject(), p.GetClientSideObject().AddObserver(
