@@ -12,7 +12,9 @@ case "$cmd" in
     fi
     for n in $(seq 91 140); do
       [ -e "/tmp/.X11-unix/X$n" ] || [ -e "/tmp/.X$n-lock" ] && continue
-      Xvfb ":$n" -screen 0 1280x1024x24 -nolisten tcp >"$state/xvfb.log" 2>&1 &
+      # -noreset: by default the server resets when its last client leaves, and a test that
+      # connected during that reset aborted with "bad X server connection".
+      Xvfb ":$n" -screen 0 1280x1024x24 -nolisten tcp -noreset >"$state/xvfb.log" 2>&1 &
       pid=$!
       for _ in $(seq 50); do
         [ -e "/tmp/.X11-unix/X$n" ] && break
