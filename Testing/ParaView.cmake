@@ -91,3 +91,17 @@ if(BE_PARAVIEW)
   be_add_test(gui_plugin pvpython 300 ${be_harness}/gui.sh ${be_py}/test_gui.py)
   be_add_test(gui_streamtubes render 300 ${be_harness}/gui.sh ${be_py}/test_gui_streamtubes.py)
 endif()
+
+# --- Fiber Hull representation (issue 7): one script, every way of running ParaView ----------
+be_add_pvpython(pvpython_fiber_hull_properties pvpython 120 test_fiber_hull_properties.py)
+be_add_pvpython(render_fiber_hull render 180 test_fiber_hull.py builtin)
+be_add_test(render_fiber_hull_pvbatch render 180 ${BE_PVBATCH} --force-offscreen-rendering ${be_py}/test_fiber_hull.py pvbatch)
+be_add_test(clientserver_fiber_hull clientserver 240 ${be_harness}/clientserver.sh 1 ${be_py}/test_fiber_hull.py clientserver)
+if(BE_MPIEXEC)
+  be_add_test(mpi_fiber_hull mpi 300 ${be_harness}/clientserver.sh 2 ${be_py}/test_fiber_hull.py mpi)
+endif()
+if(BE_PARAVIEW)
+  # the Qt client with the Fiber Hull panel; the whole screen is saved for review
+  be_add_test(gui_fiber_hull pvpython 180 ${be_harness}/gui_shot.sh ${be_py}/test_gui_fiber_hull.py ${be_out}/gui_fiber_hull_screen.png)
+  set_tests_properties(gui_fiber_hull PROPERTIES ENVIRONMENT "${be_env};BE_GUI_SEARCH=plane")
+endif()
