@@ -1,5 +1,7 @@
 #include "vtkBEHARDIModel.h"
 
+#include "vtkCellData.h"
+
 #include "vtkBEImageArrays.h"
 
 #include "be/HARDIModel.h"
@@ -247,6 +249,7 @@ int vtkBEHARDIModel::RequestData(
   output->GetPointData()->RemoveArray("DWI");
   output->GetPointData()->RemoveArray("SH");
   output->GetFieldData()->PassData(input->GetFieldData());
+  output->GetCellData()->PassData(input->GetCellData()); // ghost cells of a distributed piece
   for (vtkDataArray* a : { static_cast<vtkDataArray*>(sh), static_cast<vtkDataArray*>(gfa),
          static_cast<vtkDataArray*>(peaks), static_cast<vtkDataArray*>(peakValues),
          static_cast<vtkDataArray*>(peakCount), static_cast<vtkDataArray*>(ismi),

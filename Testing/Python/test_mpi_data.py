@@ -61,5 +61,46 @@ betest.check(0 < npts < 20 * 16 * 10, "rank %d phantom piece has %d points: not 
 betest.check(img.GetPointData().GetArray("DWI") is not None and
              img.GetPointData().GetArray("DWI").GetNumberOfComponents() == 13, "DWI array missing in piece")
 betest.check(img.GetFieldData().GetArray("BValues") is not None, "field data missing in piece")
+
+# Ghost voxels: a piece requested with one ghost level is widened by one voxel towards the other
+# rank, those voxels are marked in vtkGhostType (point and cell arrays), and the HARDI model
+# computed on the piece equals the model of the whole volume there, ghosts included - what a
+# filter needing neighbours (tracking, Contour) relies on.
+from vtkmodules.vtkCommonDataModel import vtkDataSetAttributes
+# A fresh source: after a proxy UpdatePipeline() of piece r/2 without ghosts, ParaView 5.11 under
+# MPI keeps answering later ghost requests of the same source with the unwidened extent (seen
+# here, not in one process); a pipeline that asks for ghosts from the start gets them.
+gsrc = HARDIPhantom(Dimensions=[20, 16, 10], NumberOfDirections=12)
+model = HARDIModel(Input=gsrc, SHOrder=2)  # 12 directions: order 2
+alg = model.GetClientSideObject()
+alg.UpdatePiece(rank, nranks, 1)
+piece = alg.GetOutputDataObject(0)
+gext = piece.GetExtent()
+ghost = piece.GetPointData().GetArray(vtkDataSetAttributes.GhostArrayName())
+cghost = piece.GetCellData().GetArray(vtkDataSetAttributes.GhostArrayName())
+print("rank %d: model piece with 1 ghost level, extent %s" % (rank, gext), flush=True)
+betest.check(ghost is not None and cghost is not None, "rank %d: no vtkGhostType point/cell arrays" % rank)
+whole_src = HARDIPhantom(Dimensions=[20, 16, 10], NumberOfDirections=12)
+whole_model = HARDIModel(Input=whole_src, SHOrder=2)
+walg = whole_model.GetClientSideObject()
+walg.UpdatePiece(0, 1, 0)
+whole = walg.GetOutputDataObject(0)
+betest.check(whole.GetExtent() == (0, 19, 0, 15, 0, 9), "whole model extent %s" % (whole.GetExtent(),))
+if ghost is not None:
+    g = vtk_to_numpy(ghost).reshape(gext[5] - gext[4] + 1, gext[3] - gext[2] + 1, gext[1] - gext[0] + 1)
+    marked = int((g & vtkDataSetAttributes.DUPLICATEPOINT).astype(bool).sum())
+    # The split runs along one axis; the ghost layer is one voxel thick on the inner side.
+    widened = [a for a in range(3) if (gext[2 * a], gext[2 * a + 1]) != ((0, 19, 0, 15, 0, 9)[2 * a], (0, 19, 0, 15, 0, 9)[2 * a + 1])]
+    betest.check(len(widened) == 1, "rank %d: expected a split along one axis, extent %s" % (rank, gext))
+    if len(widened) == 1:
+        a = widened[0]
+        layer = g.size // (gext[2 * a + 1] - gext[2 * a] + 1)
+        betest.check(marked == layer, "rank %d: %d ghost points, expected one layer of %d" % (rank, marked, layer))
+    for name in ("GFA", "Peaks", "ISMI"):
+        local_v = vtk_to_numpy(piece.GetPointData().GetArray(name)).reshape(g.shape + (-1,))
+        whole_v = vtk_to_numpy(whole.GetPointData().GetArray(name)).reshape(10, 16, 20, -1)
+        ref = whole_v[gext[4]:gext[5] + 1, gext[2]:gext[3] + 1, gext[0]:gext[1] + 1]
+        betest.check(np.array_equal(local_v, ref),
+                     "rank %d: %s on the piece (ghosts included) differs from the whole-volume model" % (rank, name))
 ctrl.Barrier()
 betest.finish()
