@@ -30,6 +30,7 @@ add_executable(beUnitTests
   Unit/TestPhantom.cpp
   Unit/TestSphericalHarmonics.cpp
   Unit/TestHARDIModel.cpp
+  Unit/TestCSD.cpp
   Unit/TestTracking.cpp
 )
 target_link_libraries(beUnitTests PRIVATE beCore GTest::gtest_main)
@@ -74,6 +75,12 @@ set_tests_properties(hardi_export PROPERTIES FIXTURES_SETUP hardi_export LABELS 
 add_test(NAME hardi_matches_dipy
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/Python/check_hardi_dipy.py ${be_tmp}/hardi_export)
 set_tests_properties(hardi_matches_dipy PROPERTIES FIXTURES_REQUIRED hardi_export LABELS unit)
+# CSD (response, FOD peaks) beside MRtrix3 dwi2response fa / dwi2fod csd and DIPY CSD.
+add_executable(export_csd Unit/export_csd.cpp)
+target_link_libraries(export_csd PRIVATE beCore)
+add_test(NAME csd_matches_peers
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/Python/check_csd_peers.py $<TARGET_FILE:export_csd> ${be_tmp}/csd_export)
+set_tests_properties(csd_matches_peers PROPERTIES LABELS unit TIMEOUT 600)
 # Replaces operator new to count allocations, which ASan's allocator forbids
 # (alloc-dealloc-mismatch): normal builds only.
 if(NOT BE_SANITIZE)

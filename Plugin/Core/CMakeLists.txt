@@ -10,6 +10,8 @@ add_library(beCore STATIC
   src/SphericalHarmonics.cpp
   src/SphereMesh.cpp
   src/HARDIModel.cpp
+  src/HARDIModelCSD.cpp
+  src/SingleFiberResponse.cpp
   src/Tracking.cpp
   src/DistanceTransform.cpp
 )

@@ -3,6 +3,7 @@
 // operator new to count allocations. Exits 1 on any allocation in the voxel loop.
 #include "be/HARDIModel.h"
 #include "be/Phantom.h"
+#include "be/SingleFiberResponse.h"
 
 #include <atomic>
 #include <cstdio>
@@ -39,9 +40,14 @@ int main() {
   const be::PhantomData d = be::makePhantom(pp);
   const size_t nt = size_t(d.numVolumes);
   int failures = 0;
-  for (int refine = 0; refine < 2; ++refine) {
+  for (int variant = 0; variant < 3; ++variant) {
     be::HARDIModelParams p;
-    p.refinePeaks = refine != 0;
+    p.refinePeaks = variant != 0;
+    if (variant == 2) { // CSD
+      p.shOrder = 8;
+      p.csd = true;
+      p.csdResponse = be::tensorResponse(3000, 1.7e-3, 0.3e-3, 8);
+    }
     const be::HARDIModel model(p, d.bvalues, d.directions);
     be::HARDIModel::Workspace ws(model);
     be::VoxelResult r;
@@ -55,7 +61,8 @@ int main() {
     model.fitVoxel(bad.data(), ws, r);
     model.fitVoxel(nan.data(), ws, r);
     const long n = g_allocations.load() - before;
-    std::printf("refinePeaks=%d: %ld allocations in %zu voxels\n", refine, n, d.numVoxels());
+    std::printf("%s: %ld allocations in %zu voxels\n", variant == 0 ? "CSA, refinePeaks=0" : variant == 1 ? "CSA" : "CSD", n,
+      d.numVoxels());
     failures += n != 0;
   }
   return failures ? 1 : 0;

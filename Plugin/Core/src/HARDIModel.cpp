@@ -55,6 +55,15 @@ void validate(const HARDIModelParams& p) {
     "ismiGFAThreshold must be in (0, 1], got " + num(p.ismiGFAThreshold));
   require(p.ismiMultipleRatio > 0 && p.ismiMultipleRatio <= 1,
     "ismiMultipleRatio must be in (0, 1], got " + num(p.ismiMultipleRatio));
+  if (p.csd) {
+    require(std::isfinite(p.csdLambda) && p.csdLambda > 0, "csdLambda must be finite and > 0, got " + num(p.csdLambda));
+    require(p.csdTau >= 0 && p.csdTau < 1, "csdTau must be in [0, 1), got " + num(p.csdTau));
+    require(p.csdMaxIterations >= 1, "csdMaxIterations must be >= 1, got " + std::to_string(p.csdMaxIterations));
+    require(p.csdConstraintDirections >= 50 && p.csdConstraintDirections <= 2000,
+      "csdConstraintDirections must be in [50, 2000], got " + std::to_string(p.csdConstraintDirections));
+    require(std::isfinite(p.csdNormLambda) && p.csdNormLambda >= 0,
+      "csdNormLambda must be finite and >= 0, got " + num(p.csdNormLambda));
+  }
 }
 
 /// P_l(0) for even l: (-1)^(l/2) (l-1)!! / l!!.
@@ -108,7 +117,18 @@ inline void tangentBasis(const double* u, double* e1, double* e2) {
 
 HARDIModel::Workspace::Workspace(const HARDIModel& model)
   : owner_(&model), y_(model.dwi_.size()), coeff_(size_t(model.numCoeff_)), odf_(model.sphere_.vertices.size()),
-    candidates_(model.sphere_.vertices.size()) {}
+    candidates_(model.sphere_.vertices.size()) {
+  if (model.csdDirs_ > 0) {
+    const size_t c = size_t(model.numCoeff_), nd = size_t(model.csdDirs_);
+    q_.resize(c);
+    chol_.resize(c * c);
+    fod_.resize(nd);
+    h_.resize(c * c);
+    inSet_.resize(nd);
+    small_.resize(nd);
+    smallPrev_.resize(nd);
+  }
+}
 
 void HARDIModel::setUpSphere(SphereMesh sphere) {
   if (sphere.vertices.empty())
@@ -187,6 +207,8 @@ HARDIModel::HARDIModel(const HARDIModelParams& params, const std::vector<double>
     std::to_string(directions.size()) + " gradient directions");
   require(bvalues.size() < size_t(std::numeric_limits<int>::max()), "too many volumes");
   numVolumes_ = int(bvalues.size());
+  bvalues_ = bvalues;
+  directions_ = directions;
 
   std::vector<int> weighted;
   for (int i = 0; i < numVolumes_; ++i) {
@@ -246,7 +268,7 @@ HARDIModel::HARDIModel(const HARDIModelParams& params, const std::vector<double>
   const size_t n = dwi_.size(), c = size_t(numCoeff_);
   require(n >= c, "the shell at b = " + num(shellB_) + " has " + std::to_string(n) +
     " directions, fewer than the " + std::to_string(c) + " coefficients of order " +
-    std::to_string(params_.shOrder));
+    std::to_string(params_.shOrder) + (params_.shOrder > 2 ? " (use a lower order)" : ""));
   std::vector<std::array<double, 3>> dirs(n);
   for (size_t k = 0; k < n; ++k) {
     const auto& g = directions[size_t(dwi_[k])];
@@ -271,13 +293,20 @@ HARDIModel::HARDIModel(const HARDIModelParams& params, const std::vector<double>
   fit_.resize(c * n);
   for (int l = 0; l <= params_.shOrder; l += 2) {
     const double p0 = legendreAtZero(l);
-    const double k = params_.csa ? p0 * (-double(l) * (l + 1)) / (8.0 * kPi) : p0;
+    const double k = (params_.csa || params_.csd) ? p0 * (-double(l) * (l + 1)) / (8.0 * kPi) : p0;
     for (int m = -l; m <= l; ++m) {
       const size_t j = size_t(l * (l + 1) / 2 + m);
       for (size_t i = 0; i < n; ++i)
         fit_[i * c + j] = f[j * n + i] * k;
     }
   }
+  for (auto& g : directions_) {
+    const double len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+    if (len > 0 && std::isfinite(len))
+      g = { g[0] / len, g[1] / len, g[2] / len };
+  }
+  if (params_.csd)
+    setUpCSD(dirs);
   setUpSphere(std::move(sphere));
 }
 
@@ -329,6 +358,39 @@ void HARDIModel::fitImpl(const T* signal, Workspace& ws, VoxelResult& out) const
   const double b0 = b0Clipped / double(b0_.size());
 
   const size_t n = dwi_.size(), c = size_t(numCoeff_);
+  if (params_.csd) {
+    double* e = ws.y_.data();
+    for (size_t k = 0; k < n; ++k)
+      e[k] = std::max(double(signal[dwi_[k]]), params_.minSignal) / b0;
+    // The anisotropy is the GFA of the CSA ODF of the same signal: the FOD's own GFA mostly
+    // measures deconvolved noise in isotropic voxels (see the header).
+    double sumsq = 0.25 / kPi;
+    {
+      const float b0f = float(b0), minSignal = float(params_.minSignal);
+      const float clipMin = float(params_.csaClipMin), clipMax = float(params_.csaClipMax);
+      double* a = ws.q_.data();
+      std::fill(a, a + c, 0.0);
+      for (size_t k = 0; k < n; ++k) {
+        const float ek = std::max(float(signal[dwi_[k]]), minSignal) / b0f;
+        const double yk = double(std::log(-std::log(std::min(std::max(ek, clipMin), clipMax))));
+        const double* row = fit_.data() + k * c;
+        for (size_t j = 0; j < c; ++j)
+          a[j] += row[j] * yk;
+      }
+      for (size_t j = 1; j < c; ++j)
+        sumsq += a[j] * a[j];
+    }
+    const double gfa = std::sqrt(std::max(0.0, 1.0 - 0.25 / kPi / sumsq));
+    if (!deconvolve(ws))
+      return masked(VoxelStatus::NonFinite);
+    double* coeff = ws.coeff_.data();
+    for (size_t j = 0; j < c; ++j) {
+      out.sh[j] = float(coeff[j]);
+      coeff[j] = double(out.sh[j]);
+    }
+    analyse(ws, out, std::isfinite(gfa) ? gfa : 0.0);
+    return;
+  }
   // E and ln(-ln E) in single precision, as DIPY computes them (normalize_data returns float32);
   // the fit itself in double.
   double* y = ws.y_.data();
@@ -499,7 +561,7 @@ void HARDIModel::refine(const double* c, double* u, double& value) const {
   value = f0;
 }
 
-void HARDIModel::analyse(Workspace& ws, VoxelResult& out) const {
+void HARDIModel::analyse(Workspace& ws, VoxelResult& out, double gfaOverride) const {
   const size_t c = size_t(numCoeff_);
   const double* coeff = ws.coeff_.data();
   double sumsq = 0.0;
@@ -517,7 +579,7 @@ void HARDIModel::analyse(Workspace& ws, VoxelResult& out) const {
     return masked(VoxelStatus::ZeroODF);
   out.valid = true;
   out.status = VoxelStatus::Ok;
-  const double gfa = std::sqrt(std::max(0.0, 1.0 - coeff[0] * coeff[0] / sumsq));
+  const double gfa = gfaOverride >= 0 ? gfaOverride : std::sqrt(std::max(0.0, 1.0 - coeff[0] * coeff[0] / sumsq));
   out.gfa = float(gfa);
 
   // ODF on the sphere, in single precision (the coefficients are floats already): this finds

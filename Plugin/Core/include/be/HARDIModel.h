@@ -60,6 +60,19 @@ struct HARDIModelParams {
   int shOrder = 6;                     ///< even, 2..8
   double lambda = 0.006;               ///< Laplace-Beltrami regularisation (DIPY `smooth`), >= 0
   bool csa = true;                     ///< false: plain Q-ball (Descoteaux 2007, DIPY QballModel)
+  /// true: constrained spherical deconvolution (csa and lambda are then unused), see above.
+  bool csd = false;
+  /// CSD: zonal coefficients r_l (l = 0, 2, ..., at least shOrder) of the single-fibre response,
+  /// the b0-normalised signal on the fitted shell (be/SingleFiberResponse.h); r_0 > 0. Extra
+  /// coefficients beyond shOrder are ignored.
+  std::vector<double> csdResponse;
+  double csdLambda = 1.0;              ///< weight of the non-negativity rows (MRtrix neg_lambda), > 0
+  double csdNormLambda = 1.0;          ///< minimum-norm regularisation (MRtrix norm_lambda), >= 0
+  /// FOD amplitudes below tau * mean amplitude are constrained, in [0, 1): 0 as MRtrix
+  /// (threshold 0); DIPY uses 0.1.
+  double csdTau = 0.0;
+  int csdMaxIterations = 50;           ///< >= 1
+  int csdConstraintDirections = 300;   ///< constraint directions (hemisphereDirections), 50..2000
   double b0Threshold = 50.0;           ///< volumes with b <= this are b0 (DIPY's default)
   /// b-value of the shell to fit (within shellTolerance); 0: the shell with the most volumes
   /// (ties: the larger b). Volumes that are neither b0 nor in the shell are ignored.
@@ -123,6 +136,8 @@ public:
     std::vector<double> y_, coeff_;
     std::vector<float> odf_;
     std::vector<uint32_t> candidates_;
+    std::vector<double> q_, chol_, fod_, h_; ///< CSD
+    std::vector<uint8_t> small_, smallPrev_, inSet_;  ///< CSD
   };
 
   /// Model for DWI data: bvalues/directions per volume (world unit vectors; b0 rows may be
@@ -154,20 +169,33 @@ public:
   double shellBValue() const { return shellB_; }                 ///< b of the fitted shell
   const std::vector<int>& shellVolumes() const { return dwi_; }  ///< volumes fitted
   const std::vector<int>& b0Volumes() const { return b0_; }
+  const std::vector<double>& bValues() const { return bvalues_; }                    ///< per volume
+  const std::vector<std::array<double, 3>>& directions() const { return directions_; } ///< per volume, unit (b0: as given)
 
 private:
   template <typename T> void fitImpl(const T* signal, Workspace& ws, VoxelResult& out) const;
-  void analyse(Workspace& ws, VoxelResult& out) const;
+  void analyse(Workspace& ws, VoxelResult& out, double gfaOverride = -1.0) const;
   double evaluate(const double* c, const double* u) const;
   void refine(const double* c, double* u, double& value) const;
   void checkWorkspace(const Workspace& ws) const;
   void setUpSphere(SphereMesh sphere);
+  void setUpCSD(const std::vector<std::array<double, 3>>& shellDirs);
+  bool deconvolve(Workspace& ws) const;
 
   HARDIModelParams params_;
   int numCoeff_ = 0;
   int numVolumes_ = 0;
   double shellB_ = 0;
   std::vector<int> b0_, dwi_;
+  std::vector<double> bvalues_;
+  std::vector<std::array<double, 3>> directions_;
+  // CSD (Tournier 2007): M = B diag(k), k_l = sqrt(4 pi / (2l+1)) r_l.
+  std::vector<double> csdM_;      ///< dwi_.size() x numCoeff_, row-major
+  std::vector<double> csdP_;      ///< M^T M, numCoeff_ x numCoeff_
+  std::vector<double> csdInit_;   ///< inverse of the order-4 block of P (initial estimate)
+  std::vector<double> csdB_;      ///< constraint directions x numCoeff_, row-major
+  int csdInitCoeff_ = 0, csdDirs_ = 0;
+  double csdLambda2_ = 0, csdMeanY_ = 0;
   std::vector<double> fit_;      ///< dwi_.size() x numCoeff_, row-major, CSA/Q-ball factors folded in
   SphereMesh sphere_;
   std::vector<float> sampling_;  ///< sphere vertices x numCoeff_, column-major (one column per coefficient)
