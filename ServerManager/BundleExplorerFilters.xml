@@ -40,9 +40,57 @@
         <EnumerationDomain name="enum">
           <Entry value="0" text="CSA"/>
           <Entry value="1" text="Q-ball"/>
+          <Entry value="2" text="CSD"/>
         </EnumerationDomain>
         <Documentation>CSA (default): constant-solid-angle Q-ball ODF. Q-ball: the original
-          Funk-Radon ODF (Descoteaux 2007).</Documentation>
+          Funk-Radon ODF (Descoteaux 2007). CSD: constrained spherical deconvolution (Tournier
+          2007, as MRtrix dwi2fod csd): the fiber orientation distribution of order CSDSHOrder,
+          non-negativity enforced on 300 directions; resolves crossings down to ~45 degrees.
+          With CSD, SH holds the FOD, Peaks its refined maxima and GFA the GFA of the CSA ODF of
+          the same signal (the FOD's own GFA mostly measures deconvolved noise in isotropic
+          voxels), so the ISMI thresholds mean the same for both models.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="CSDSHOrder" command="SetCSDSHOrder" number_of_elements="1" default_values="8">
+        <EnumerationDomain name="enum">
+          <Entry value="2" text="2"/>
+          <Entry value="4" text="4"/>
+          <Entry value="6" text="6"/>
+          <Entry value="8" text="8"/>
+        </EnumerationDomain>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Model" value="2"/>
+        </Hints>
+        <Documentation>Even SH order of the CSD FOD (default 8, MRtrix's and DIPY's); needs at
+          least (order+1)(order+2)/2 directions in the shell (45 for order 8).</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="Response" command="SetResponse" number_of_elements="5"
+                            default_values="0 0 0 0 0">
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Model" value="2"/>
+        </Hints>
+        <Documentation>CSD single-fiber response as zonal SH coefficients (l = 0, 2, 4, 6, 8) of
+          the b0-normalised signal on the fitted shell: an MRtrix response file row (dwi2response)
+          divided by S0. All zero (default): estimated from the data (tensor FA, see
+          ResponseFAThreshold); the response used is in the output's field data "Response". Give
+          one when the data has too few single-fiber voxels.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="ResponseFAThreshold" command="SetResponseFAThreshold"
+                            number_of_elements="1" default_values="0.7">
+        <DoubleRangeDomain name="range" min="0.05" max="0.99"/>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Model" value="2"/>
+        </Hints>
+        <Documentation>CSD response estimation: voxels whose diffusion-tensor FA reaches this
+          (default 0.7, DIPY's) are single-fiber candidates; at least 20 are needed.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="ResponseVoxels" command="SetResponseVoxels" number_of_elements="1"
+                         default_values="300" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="10" max="100000"/>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Model" value="2"/>
+        </Hints>
+        <Documentation>CSD response estimation: of the candidates, the this many with the
+          largest FA are used (default 300, as MRtrix dwi2response fa -number).</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="SHOrder" command="SetSHOrder" number_of_elements="1" default_values="6">
         <EnumerationDomain name="enum">
@@ -100,6 +148,10 @@
       <PropertyGroup label="Model">
         <Property name="Model"/>
         <Property name="SHOrder"/>
+        <Property name="CSDSHOrder"/>
+        <Property name="Response"/>
+        <Property name="ResponseFAThreshold"/>
+        <Property name="ResponseVoxels"/>
         <Property name="Lambda"/>
         <Property name="B0Threshold"/>
       </PropertyGroup>

@@ -3,9 +3,11 @@
 #include "vtkBEImageArrays.h"
 
 #include "be/HARDIModel.h"
+#include "be/SingleFiberResponse.h"
 #include "be/SphericalHarmonics.h"
 
 #include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
@@ -45,6 +47,17 @@ vtkBEHARDIModel::vtkBEHARDIModel()
 }
 
 //------------------------------------------------------------------------------
+void vtkBEHARDIModel::SetResponse(double r0, double r2, double r4, double r6, double r8)
+{
+  const double r[5] = { r0, r2, r4, r6, r8 };
+  if (!std::equal(r, r + 5, this->Response))
+  {
+    std::copy(r, r + 5, this->Response);
+    this->Modified();
+  }
+}
+
+//------------------------------------------------------------------------------
 int vtkBEHARDIModel::FillInputPortInformation(int port, vtkInformation* info)
 {
   info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkImageData");
@@ -79,8 +92,9 @@ int vtkBEHARDIModel::RequestData(
   }
 
   be::HARDIModelParams params;
-  params.csa = this->Model == CSA;
-  params.shOrder = this->SHOrder;
+  params.csa = this->Model != QBALL;
+  params.csd = this->Model == CSD;
+  params.shOrder = params.csd ? this->CSDSHOrder : this->SHOrder;
   params.lambda = this->Lambda;
   params.b0Threshold = this->B0Threshold;
   params.minSeparationAngle = this->MinSeparationAngle;
@@ -90,8 +104,22 @@ int vtkBEHARDIModel::RequestData(
   params.ismiMultipleRatio = this->ISMIMultipleRatio;
   params.sphereSubdivisions = this->SphereSubdivisions;
 
+  std::vector<uint8_t> mask;
+  if (maskImage)
+  {
+    std::string why;
+    if (maskImage->GetNumberOfPoints() != n || !vtkBEImageArrays::NonzeroMask(maskImage, mask, why))
+    {
+      vtkErrorMacro(<< "HARDI Model: the mask must be an image on the input's grid ("
+                    << maskImage->GetNumberOfPoints() << " points vs " << n << ")");
+      return 0;
+    }
+  }
+
   int shInComponents = 0;
   std::unique_ptr<be::HARDIModel> model;
+  vtkNew<vtkDoubleArray> responseArray;
+  responseArray->SetName("Response");
   try
   {
     if (dwi)
@@ -119,7 +147,73 @@ int vtkBEHARDIModel::RequestData(
         bvals[i] = bv->GetComponent(static_cast<vtkIdType>(i), 0);
         gd->GetTuple(static_cast<vtkIdType>(i), dirs[i].data());
       }
+      if (params.csd)
+      {
+        const bool given = std::any_of(
+          std::begin(this->Response), std::end(this->Response), [](double r) { return r != 0; });
+        if (given)
+        {
+          params.csdResponse.assign(std::begin(this->Response), std::end(this->Response));
+        }
+        else
+        {
+          // The response is estimated on the same shell and b0s the deconvolution uses.
+          be::HARDIModelParams shellParams = params;
+          shellParams.csd = false;
+          const be::HARDIModel shellModel(shellParams, bvals, dirs);
+          std::vector<float> copy;
+          const float* signal = nullptr;
+          vtkFloatArray* f = vtkFloatArray::SafeDownCast(dwi);
+          if (f)
+          {
+            signal = f->GetPointer(0);
+          }
+          else
+          {
+            copy.resize(static_cast<size_t>(n) * static_cast<size_t>(dwi->GetNumberOfComponents()));
+            for (vtkIdType v = 0; v < n; ++v)
+            {
+              for (int c = 0; c < dwi->GetNumberOfComponents(); ++c)
+              {
+                copy[static_cast<size_t>(v * dwi->GetNumberOfComponents() + c)] =
+                  static_cast<float>(dwi->GetComponent(v, c));
+              }
+            }
+            signal = copy.data();
+          }
+          be::ResponseParams rp;
+          rp.faThreshold = this->ResponseFAThreshold;
+          rp.maxVoxels = static_cast<size_t>(this->ResponseVoxels);
+          rp.lmax = params.shOrder;
+          try
+          {
+            const be::SingleFiberResponse r = be::estimateResponse(shellModel, signal,
+              static_cast<size_t>(n), mask.empty() ? nullptr : mask.data(), rp);
+            params.csdResponse = r.coefficients;
+          }
+          catch (const std::runtime_error& e)
+          {
+            vtkErrorMacro(<< "HARDI Model (CSD): " << e.what()
+                          << " (properties ResponseFAThreshold, Mask or Response)");
+            return 0;
+          }
+        }
+      }
       model.reset(new be::HARDIModel(params, bvals, dirs));
+      if (params.csd)
+      {
+        for (double r : params.csdResponse)
+        {
+          responseArray->InsertNextValue(r);
+        }
+        const size_t used = model->shellVolumes().size() + model->b0Volumes().size();
+        if (used < bvals.size())
+        {
+          vtkWarningMacro(<< "HARDI Model (CSD): single-shell deconvolution of the shell at b = "
+                          << model->shellBValue() << "; " << bvals.size() - used
+                          << " volumes of other shells are ignored");
+        }
+      }
     }
     else
     {
@@ -148,18 +242,6 @@ int vtkBEHARDIModel::RequestData(
   {
     vtkErrorMacro(<< "HARDI Model: " << e.what());
     return 0;
-  }
-
-  std::vector<uint8_t> mask;
-  if (maskImage)
-  {
-    std::string why;
-    if (maskImage->GetNumberOfPoints() != n || !vtkBEImageArrays::NonzeroMask(maskImage, mask, why))
-    {
-      vtkErrorMacro(<< "HARDI Model: the mask must be an image on the input's grid ("
-                    << maskImage->GetNumberOfPoints() << " points vs " << n << ")");
-      return 0;
-    }
   }
 
   const int nc = model->numCoefficients();
@@ -247,6 +329,10 @@ int vtkBEHARDIModel::RequestData(
   output->GetPointData()->RemoveArray("DWI");
   output->GetPointData()->RemoveArray("SH");
   output->GetFieldData()->PassData(input->GetFieldData());
+  if (responseArray->GetNumberOfTuples() > 0)
+  {
+    output->GetFieldData()->AddArray(responseArray);
+  }
   for (vtkDataArray* a : { static_cast<vtkDataArray*>(sh), static_cast<vtkDataArray*>(gfa),
          static_cast<vtkDataArray*>(peaks), static_cast<vtkDataArray*>(peakValues),
          static_cast<vtkDataArray*>(peakCount), static_cast<vtkDataArray*>(ismi),
@@ -261,8 +347,14 @@ int vtkBEHARDIModel::RequestData(
 void vtkBEHARDIModel::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "Model: " << (this->Model == CSA ? "CSA" : "QBall") << "\n";
+  os << indent << "Model: " << (this->Model == CSA ? "CSA" : this->Model == QBALL ? "QBall" : "CSD")
+     << "\n";
   os << indent << "SHOrder: " << this->SHOrder << "\n";
+  os << indent << "CSDSHOrder: " << this->CSDSHOrder << "\n";
+  os << indent << "Response: " << this->Response[0] << " " << this->Response[1] << " "
+     << this->Response[2] << " " << this->Response[3] << " " << this->Response[4] << "\n";
+  os << indent << "ResponseFAThreshold: " << this->ResponseFAThreshold << "\n";
+  os << indent << "ResponseVoxels: " << this->ResponseVoxels << "\n";
   os << indent << "Lambda: " << this->Lambda << "\n";
   os << indent << "B0Threshold: " << this->B0Threshold << "\n";
   os << indent << "MinSeparationAngle: " << this->MinSeparationAngle << "\n";

@@ -1,6 +1,7 @@
 /**
  * @class vtkBEHARDIModel
- * @brief Q-ball (constant solid angle) HARDI model: SH fit, GFA, peaks and ISMI per voxel.
+ * @brief HARDI model: Q-ball (constant solid angle) ODF or constrained spherical deconvolution
+ * FOD, with GFA, peaks and ISMI per voxel.
  *
  * Input 0: a DWI image ("DWI" point array with field data "BValues" and
  * "GradientDirections", as vtkBEDWIReader and vtkBEHARDIPhantom produce) or an SH image ("SH"
@@ -11,6 +12,12 @@
  * frame), "GFA", "Peaks" (3 unit directions, world), "PeakValues", "PeakCount", "ISMI"
  * (0 isotropic, 1 single, 2 multiple fiber) and "ISMIIndex"; the input's other point arrays
  * except the DWI signal are passed. See be/HARDIModel.h for the formulas and the ISMI definition.
+ *
+ * Model CSD: constrained spherical deconvolution (Tournier 2007) of order CSDSHOrder; SH then
+ * holds the FOD, Peaks its maxima, and GFA the GFA of the CSA ODF of the same signal. The
+ * single-fiber response is estimated from the voxels with tensor FA >= ResponseFAThreshold (the
+ * ResponseVoxels most anisotropic, as MRtrix dwi2response fa) unless Response holds one; the
+ * response used is written to the field data array "Response".
  *
  * Multithreaded with vtkSMPTools; progress and abort are honoured between slices. Each rank
  * models the extent it is asked for.
@@ -31,14 +38,29 @@ public:
   enum ModelTypes
   {
     CSA = 0,
-    QBALL = 1
+    QBALL = 1,
+    CSD = 2
   };
   /// CSA (default): constant-solid-angle Q-ball (Aganj 2010). QBALL: plain Q-ball (Descoteaux 2007).
-  vtkSetClampMacro(Model, int, CSA, QBALL);
+  /// CSD: constrained spherical deconvolution (Tournier 2007).
+  vtkSetClampMacro(Model, int, CSA, CSD);
   vtkGetMacro(Model, int);
   /// Even SH order 2..8. Default 6.
   vtkSetClampMacro(SHOrder, int, 2, 8);
   vtkGetMacro(SHOrder, int);
+  /// Even SH order of the CSD FOD, 2..8. Default 8.
+  vtkSetClampMacro(CSDSHOrder, int, 2, 8);
+  vtkGetMacro(CSDSHOrder, int);
+  /// CSD response: zonal SH coefficients (l = 0, 2, 4, 6, 8) of the b0-normalised single-fiber
+  /// signal on the fitted shell. All zero (default): estimated from the data.
+  void SetResponse(double r0, double r2, double r4, double r6, double r8);
+  vtkGetVectorMacro(Response, double, 5);
+  /// CSD response estimation: tensor FA threshold. Default 0.7.
+  vtkSetClampMacro(ResponseFAThreshold, double, 0.05, 0.99);
+  vtkGetMacro(ResponseFAThreshold, double);
+  /// CSD response estimation: at most this many voxels (the most anisotropic). Default 300.
+  vtkSetClampMacro(ResponseVoxels, int, 10, 1000000);
+  vtkGetMacro(ResponseVoxels, int);
   /// Laplace-Beltrami regularisation. Default 0.006.
   vtkSetClampMacro(Lambda, double, 0.0, 10.0);
   vtkGetMacro(Lambda, double);
@@ -74,6 +96,10 @@ protected:
 
   int Model = CSA;
   int SHOrder = 6;
+  int CSDSHOrder = 8;
+  double Response[5] = { 0, 0, 0, 0, 0 };
+  double ResponseFAThreshold = 0.7;
+  int ResponseVoxels = 300;
   double Lambda = 0.006;
   double B0Threshold = 50.0;
   double MinSeparationAngle = 25.0;
