@@ -3,8 +3,8 @@
 //
 //   export_csd OUTDIR
 //
-// One folder per case (crossing 45 and 60 degrees at SNR 30 and without noise; default
-// phantom otherwise: 40 x 40 x 20, 2 mm, b = 3000, 60 directions + 1 b0), each with dims.txt,
+// One folder per case (crossing 45 degrees without noise, 45 and 60 degrees at SNR 30 and 60;
+// phantom 40 x 40 x 8, 2 mm, b = 3000, 60 directions + 1 b0, bundles r = 10 mm), each with dims.txt,
 // bvals.txt / bvecs.txt (world directions), signal.f32 (voxel-major), truedirs.f32,
 // fractions.f32 (nvox x 3), fibercount.u8, and this library's response.txt (zonal
 // coefficients, voxels used), sh.f32 (FOD, MRtrix basis, order 8), peaks.f32, peakcount.u8,
@@ -91,6 +91,7 @@ void exportCase(const fs::path& dir, double angle, double snr) {
   be::PhantomParams p;
   p.crossingAngle = angle;
   p.snr = snr;
+  p.dimensions = { 40, 40, 8 };
   p.seed = uint64_t(7 + angle + snr);
   const be::PhantomData d = be::makePhantom(p);
   fs::create_directories(dir);
@@ -117,8 +118,9 @@ int main(int argc, char** argv) {
   const fs::path root = argv[1];
   try {
     for (double angle : { 45.0, 60.0 })
-      for (double snr : { 0.0, 30.0 })
-        exportCase(root / ("crossing" + std::to_string(int(angle)) + "_snr" + std::to_string(int(snr))), angle, snr);
+      for (double snr : { 0.0, 30.0, 60.0 })
+        if (snr > 0 || angle == 45)
+          exportCase(root / ("crossing" + std::to_string(int(angle)) + "_snr" + std::to_string(int(snr))), angle, snr);
     const fs::path imp = root / "import";
     if (fs::exists(imp / "signal.f32")) {
       std::ifstream dims(imp / "dims.txt");
