@@ -2,6 +2,8 @@
 // fields), determinism across threads and seed partitions, stop reasons, bad input, the
 // length cap, the distance transform, speed.
 #include "be/Phantom.h"
+#include "be/HARDIModel.h"
+#include "be/SingleFiberResponse.h"
 #include "be/Tracking.h"
 #include "be/TractogramIO.h"
 
@@ -1198,4 +1200,106 @@ TEST(TrackingMRtrix, TraversalShareAtLeastSdStream) {
       EXPECT_GE(mo.inDilatedShare(), 0.99);
     }
   }
+}
+
+// The HARDI model with CSD (response estimated, peaks refined) feeding this tracker, against
+// MRtrix's own pipeline on the same DWI: dwi2response fa -> dwi2fod csd -> tckgen SD_STREAM.
+// 45-degree crossing at SNR 25, same seed sphere, step, angle, lengths and white-matter mask.
+TEST(TrackingMRtrix, CSDModelAt45DegreesAgainstSdStream) {
+  if (!haveMRtrix() || std::system("command -v dwi2response >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "MRtrix3 (dwi2response, dwi2fod, tckgen) not on PATH";
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(BE_TEST_TMP_DIR) / "tracking_csd_mrtrix";
+  fs::create_directories(dir);
+  auto P = [&](const char* name) { return (dir / name).string(); };
+  be::PhantomParams pp = crossing(45);
+  pp.numDirections = 60;
+  pp.snr = 25;
+  const be::PhantomData d = be::makePhantom(pp);
+  const size_t nv = d.numVoxels(), nt = size_t(d.numVolumes);
+  std::vector<std::string> scheme;
+  char buf[160];
+  for (int t = 0; t < d.numVolumes; ++t) {
+    std::snprintf(buf, sizeof(buf), "dw_scheme: %.9g,%.9g,%.9g,%g", d.directions[size_t(t)][0], d.directions[size_t(t)][1],
+      d.directions[size_t(t)][2], d.bvalues[size_t(t)]);
+    scheme.push_back(buf);
+  }
+  writeMif(P("dwi.mif"), d, d.numVolumes, d.signal.data(), scheme);
+  std::vector<float> wm(nv), ones(nv, 1.f);
+  for (size_t v = 0; v < nv; ++v)
+    wm[v] = d.fiberCount[v] > 0;
+  writeMif(P("wm.mif"), d, 1, wm.data());
+  writeMif(P("all.mif"), d, 1, ones.data());
+  if (run("dwi2response fa " + P("dwi.mif") + " " + P("resp.txt") + " -mask " + P("all.mif") + " -lmax 8 -scratch " +
+        dir.string()) ||
+    run("dwi2fod csd " + P("dwi.mif") + " " + P("resp.txt") + " " + P("fod.mif") + " -lmax 8 -mask " + P("wm.mif")))
+    return;
+
+  be::HARDIModelParams mp;
+  mp.shOrder = 8;
+  const be::HARDIModel shell(mp, d.bvalues, d.directions);
+  mp.csd = true;
+  mp.csdResponse = be::estimateResponse(shell, d.signal.data(), nv, nullptr, {}).coefficients;
+  const be::HARDIModel model(mp, d.bvalues, d.directions);
+  be::HARDIModel::Workspace ws(model);
+  be::VoxelResult r;
+  Field f;
+  f.grid = phantomGrid(d);
+  f.resize(nv);
+  f.values.assign(3 * nv, 0.f);
+  for (size_t v = 0; v < nv; ++v) {
+    if (!wm[v])
+      continue; // the same white-matter mask SD_STREAM gets
+    model.fitVoxel(d.signal.data() + v * nt, ws, r);
+    std::copy(r.peaks.begin(), r.peaks.end(), f.peaks.begin() + std::ptrdiff_t(9 * v));
+    std::copy(r.peakValues.begin(), r.peakValues.end(), f.values.begin() + std::ptrdiff_t(3 * v));
+    f.count[v] = r.peakCount;
+    f.gfa[v] = r.gfa;
+    f.ismi[v] = r.ismi;
+  }
+  be::PeakField pf = f.view();
+  pf.peakValues = f.values.data();
+  const be::Tracker tracker(pf, be::TrackingParams{});
+  const be::VoxelGrid g = phantomGrid(d);
+  const Vec3 c{ -24, 0, 0 };
+  const auto seeds = be::seedsInSphere(g, c, 6, 4, 1);
+  const be::Tractogram ours = be::trackAll(tracker, seeds, 2);
+  std::snprintf(buf, sizeof(buf), "%g,%g,%g,6", c[0], c[1], c[2]);
+  if (run("tckgen " + P("fod.mif") + " " + P("sd.tck") + " -algorithm SD_STREAM -seed_sphere " + buf +
+        " -seeds 2000 -select 0 -step 0.5 -angle 45 -minlength 10 -maxlength 300 -cutoff 0.1 -mask " + P("wm.mif")))
+    return;
+  be::Tractogram sd = be::readTractogram(P("sd.tck"));
+  addTangents(sd);
+  const Metrics mo = score(d, g, ours, 0, { 1, 0, 0 }), ms = score(d, g, sd, 0, { 1, 0, 0 });
+  const double to = geometricTraversal(d, ours), ts = geometricTraversal(d, sd);
+  std::printf("45-degree crossing, SNR 25, CSD on both sides:\n");
+  print("be::Tracker on HARDIModel CSD peaks", mo);
+  print("tckgen SD_STREAM on dwi2fod csd", ms);
+  std::printf("  jumps into the other bundle: ours %zu of %zu (%.4f), SD_STREAM %zu of %zu (%.4f)\n", mo.jumped, mo.fibers,
+    mo.jumpRate(), ms.jumped, ms.fibers, ms.jumpRate());
+  std::printf("  traversal (both ends at the volume faces) per streamline: ours %.4f, SD_STREAM %.4f\n", to, ts);
+  if (ms.jumped > 0)
+    EXPECT_LT(mo.jumpRate(), ms.jumpRate());
+  else
+    EXPECT_EQ(mo.jumped, 0u);
+  EXPECT_GE(to, ts - 0.01);
+  EXPECT_GE(mo.traversed, size_t(ts * double(ms.fibers)));
+
+  // For context, not checked: the default CSA model on the same data and seeds.
+  const be::HARDIModel csa(be::HARDIModelParams{}, d.bvalues, d.directions);
+  be::HARDIModel::Workspace wsc(csa);
+  for (size_t v = 0; v < nv; ++v) {
+    if (!wm[v])
+      continue;
+    csa.fitVoxel(d.signal.data() + v * nt, wsc, r);
+    std::copy(r.peaks.begin(), r.peaks.end(), f.peaks.begin() + std::ptrdiff_t(9 * v));
+    std::copy(r.peakValues.begin(), r.peakValues.end(), f.values.begin() + std::ptrdiff_t(3 * v));
+    f.count[v] = r.peakCount;
+    f.gfa[v] = r.gfa;
+    f.ismi[v] = r.ismi;
+  }
+  be::PeakField pfc = f.view();
+  pfc.peakValues = f.values.data();
+  const be::Tractogram withCsa = be::trackAll(be::Tracker(pfc, be::TrackingParams{}), seeds, 2);
+  print("be::Tracker on HARDIModel CSA peaks", score(d, g, withCsa, 0, { 1, 0, 0 }));
 }
