@@ -3,7 +3,11 @@
 // Testing/Benchmarks/bench_hardi.py, which times DIPY on the same data.
 //
 //   bench_hardi [--dims NX NY NZ] [--directions N] [--snr S] [--threads T] [--runs R]
-//               [--write DIR] [--sphere-subdivisions S]
+//               [--write DIR] [--sphere-subdivisions S] [--model csa|csd]
+//
+// --model csd: constrained spherical deconvolution (order 8) with the response estimated by
+// be::estimateResponse before the timed part (its own time is printed as response_seconds);
+// the timed part is then CSD fit + CSA GFA + peaks + ISMI. --write also saves response.txt.
 //
 // --write DIR saves what DIPY needs (dims.txt, signal.f32, bvals.txt, bvecs.txt,
 // sphere_vertices/edges/faces.txt) and this library's GFA and peak count for a cross-check.
@@ -11,6 +15,7 @@
 // The timed part is model construction plus the voxel loop; making the phantom is not timed.
 #include "be/GradientTable.h"
 #include "be/HARDIModel.h"
+#include "be/SingleFiberResponse.h"
 #include "be/Phantom.h"
 
 #include <algorithm>
@@ -51,6 +56,7 @@ int main(int argc, char** argv) {
   p.snr = 30;
   p.bundleRadius = 30; // bundles over a good part of the volume, not mostly background
   int threads = 2, runs = 3, subdivisions = be::HARDIModelParams{}.sphereSubdivisions;
+  bool csd = false;
   std::string writeDir;
   for (int i = 1; i < argc; ++i) {
     auto need = [&](int n) {
@@ -78,6 +84,9 @@ int main(int argc, char** argv) {
     } else if (!std::strcmp(argv[i], "--sphere-subdivisions")) {
       need(1);
       subdivisions = std::atoi(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--model")) {
+      need(1);
+      csd = !std::strcmp(argv[++i], "csd");
     } else if (!std::strcmp(argv[i], "--write")) {
       need(1);
       writeDir = argv[++i];
@@ -91,6 +100,15 @@ int main(int argc, char** argv) {
     const size_t nv = d.numVoxels(), nt = size_t(d.numVolumes);
     be::HARDIModelParams mp;
     mp.sphereSubdivisions = subdivisions;
+    double responseSeconds = 0;
+    if (csd) {
+      mp.shOrder = 8;
+      const be::HARDIModel shell(mp, d.bvalues, d.directions);
+      const auto t0 = std::chrono::steady_clock::now();
+      mp.csdResponse = be::estimateResponse(shell, d.signal.data(), nv, nullptr, be::ResponseParams{}).coefficients;
+      responseSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      mp.csd = true;
+    }
 
     Output o;
     std::vector<double> times, cpuTimes;
@@ -163,6 +181,13 @@ int main(int argc, char** argv) {
       writeRaw(dir / "signal.f32", d.signal);
       writeRaw(dir / "gfa.f32", o.gfa);
       writeRaw(dir / "peakcount.u8", o.peakCount);
+      if (csd) {
+        std::ofstream fr(dir / "response.txt");
+        fr.precision(10);
+        for (double x : mp.csdResponse)
+          fr << x << " ";
+        fr << "\n";
+      }
       const be::HARDIModel model(mp, d.bvalues, d.directions);
       std::ofstream fv(dir / "sphere_vertices.txt"), fe(dir / "sphere_edges.txt"), ff(dir / "sphere_faces.txt");
       fv.precision(17);
@@ -174,8 +199,9 @@ int main(int argc, char** argv) {
         ff << t[0] << " " << t[1] << " " << t[2] << "\n";
     }
     std::printf("seconds=%.4f median=%.4f cpu_seconds=%.4f voxels=%zu threads=%d cpu_us_per_voxel=%.3f "
-                "sphere_vertices=%zu runs=%d\n",
-      best, median, bestCpu, nv, threads, bestCpu / double(nv) * 1e6, sphereVertices, runs);
+                "sphere_vertices=%zu runs=%d model=%s response_seconds=%.4f\n",
+      best, median, bestCpu, nv, threads, bestCpu / double(nv) * 1e6, sphereVertices, runs, csd ? "csd" : "csa",
+      responseSeconds);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_hardi: %s\n", e.what());
     return 1;
