@@ -293,7 +293,7 @@ HARDIModel::HARDIModel(const HARDIModelParams& params, const std::vector<double>
   fit_.resize(c * n);
   for (int l = 0; l <= params_.shOrder; l += 2) {
     const double p0 = legendreAtZero(l);
-    const double k = (params_.csa || params_.csd) ? p0 * (-double(l) * (l + 1)) / (8.0 * kPi) : p0;
+    const double k = params_.csa ? p0 * (-double(l) * (l + 1)) / (8.0 * kPi) : p0;
     for (int m = -l; m <= l; ++m) {
       const size_t j = size_t(l * (l + 1) / 2 + m);
       for (size_t i = 0; i < n; ++i)
@@ -305,8 +305,24 @@ HARDIModel::HARDIModel(const HARDIModelParams& params, const std::vector<double>
     if (len > 0 && std::isfinite(len))
       g = { g[0] / len, g[1] / len, g[2] / len };
   }
-  if (params_.csd)
+  if (params_.csd) {
+    // The CSA ODF whose GFA is the CSD model's anisotropy, at order min(shOrder, 6), where
+    // the ISMI threshold was set (higher orders add noise to the GFA).
+    const int og = std::min(params_.shOrder, 6);
+    csdGfaCoeff_ = shCoefficientCount(og);
+    const size_t cg = size_t(csdGfaCoeff_);
+    const std::vector<double> fg = shFitMatrix(SHBasis::MRtrix, og, dirs, params_.lambda);
+    csdGfaFit_.resize(n * cg);
+    for (int l = 0; l <= og; l += 2) {
+      const double k = legendreAtZero(l) * (-double(l) * (l + 1)) / (8.0 * kPi);
+      for (int m = -l; m <= l; ++m) {
+        const size_t j = size_t(l * (l + 1) / 2 + m);
+        for (size_t i = 0; i < n; ++i)
+          csdGfaFit_[i * cg + j] = fg[j * n + i] * k;
+      }
+    }
     setUpCSD(dirs);
+  }
   setUpSphere(std::move(sphere));
 }
 
@@ -366,18 +382,19 @@ void HARDIModel::fitImpl(const T* signal, Workspace& ws, VoxelResult& out) const
     // measures deconvolved noise in isotropic voxels (see the header).
     double sumsq = 0.25 / kPi;
     {
+      const size_t cg = size_t(csdGfaCoeff_);
       const float b0f = float(b0), minSignal = float(params_.minSignal);
       const float clipMin = float(params_.csaClipMin), clipMax = float(params_.csaClipMax);
       double* a = ws.q_.data();
-      std::fill(a, a + c, 0.0);
+      std::fill(a, a + cg, 0.0);
       for (size_t k = 0; k < n; ++k) {
         const float ek = std::max(float(signal[dwi_[k]]), minSignal) / b0f;
         const double yk = double(std::log(-std::log(std::min(std::max(ek, clipMin), clipMax))));
-        const double* row = fit_.data() + k * c;
-        for (size_t j = 0; j < c; ++j)
+        const double* row = csdGfaFit_.data() + k * cg;
+        for (size_t j = 0; j < cg; ++j)
           a[j] += row[j] * yk;
       }
-      for (size_t j = 1; j < c; ++j)
+      for (size_t j = 1; j < cg; ++j)
         sumsq += a[j] * a[j];
     }
     const double gfa = std::sqrt(std::max(0.0, 1.0 - 0.25 / kPi / sumsq));

@@ -1,5 +1,6 @@
-// Q-ball HARDI model: constant-solid-angle ODF (Aganj et al. 2010) in real symmetric spherical
-// harmonics, GFA, ODF peaks and an isotropic / single / multiple fibre classification (ISMI).
+// HARDI model: constant-solid-angle Q-ball ODF (Aganj et al. 2010) or constrained spherical
+// deconvolution FOD (Tournier et al. 2007) in real symmetric spherical harmonics, GFA, peaks
+// and an isotropic / single / multiple fibre classification (ISMI).
 //
 // Per voxel (fitVoxel):
 //   0. Masked (valid = false, every output 0, status says why): a NaN/Inf among the volumes
@@ -19,6 +20,23 @@
 //      directions (world); the ODF is the same function DIPY's descoteaux07 coefficients give.
 //      Everything below works from the coefficients rounded to float (VoxelResult::sh), so
 //      fromSH(sh) reproduces fitVoxel bit for bit.
+//   2'. CSD (csd = true; Tournier et al. 2007, as MRtrix3 dwi2fod csd): E normalised as in 1
+//      (clipped at minSignal, no CSA clip). With the single-fibre response r_l (csdResponse,
+//      be/SingleFiberResponse.h) the forward model is s_lm = k_l f_lm, k_l = sqrt(4 pi/(2l+1)) r_l
+//      (Funk-Hecke), M = B diag(k). Initial FOD: the unconstrained order-4 deconvolution
+//      (normal equations of M's order-4 columns). Then, with H the constraint directions
+//      (csdConstraintDirections, default 300, hemisphereDirections) where the FOD is below
+//      tau * (mean FOD amplitude, c_00 / sqrt(4 pi)) (tau = csdTau, default 0 as MRtrix):
+//        (M^T M + mu I + lambda^2 B_H^T B_H) f = M^T E,  lambda = csdLambda * 50 r_0 / |dirs|,
+//      mu = csdNormLambda * 2e-4 (M^T M)_00 (MRtrix's neg_lambda / norm_lambda scaling),
+//      repeated until the set H no longer changes (at most csdMaxIterations). If the initial
+//      FOD is nowhere below the threshold the unconstrained full-order solution is tried first
+//      (as DIPY). The coefficients are the FOD (MRtrix basis, world frame); steps 4-5 find its
+//      peaks the same way. The anisotropy (VoxelResult::gfa) is then the GFA of the CSA ODF of
+//      the same signal (step 2 with csa, order min(shOrder, 6), lambda), not of the FOD: the
+//      deconvolved FOD of an isotropic voxel is mostly amplified noise with a GFA of 0.7-0.85
+//      at SNR 30, while the CSA GFA separates isotropic from fibre voxels as for the CSA model
+//      (so fromSH on CSD coefficients gives the FOD's own GFA, unlike fitVoxel).
 //   3. GFA = sqrt(1 - c_00^2 / sum c_lm^2) = std / rms of the ODF over the sphere (DIPY
 //      CsaOdfFit.gfa).
 //   4. Peaks: the ODF sampled (float) on the sphere mesh's vertices (default: icosphere level 4,
@@ -40,6 +58,10 @@
 //   class 1 (single)    otherwise.
 //   ISMIIndex = GFA / ismiGFAThreshold in [0, 1) for class 0, 1 + r in [1, 2] otherwise, so
 //   class = ISMIIndex < 1 ? 0 : ISMIIndex >= 1 + ismiMultipleRatio ? 2 : 1.
+//   Per model: the GFA threshold applies to the CSA GFA for both CSA and CSD (see 2'), so the
+//   same value (0.35 at b = 3000) holds; the ratio r is of FOD peaks for CSD, whose second
+//   lobes are sharper and whose spurious lobes smaller than the ODF's, so 0.6 holds as well
+//   (ISMI accuracy on the 45-degree phantom at SNR 60: see Testing/Python/test_hardi_model.py).
 //
 // Thread safety: the model is immutable after construction; fitVoxel and fromSH are const and
 // may run concurrently, each thread with its own Workspace. They do not allocate or throw for any
@@ -194,7 +216,8 @@ private:
   std::vector<double> csdP_;      ///< M^T M, numCoeff_ x numCoeff_
   std::vector<double> csdInit_;   ///< inverse of the order-4 block of P (initial estimate)
   std::vector<double> csdB_;      ///< constraint directions x numCoeff_, row-major
-  int csdInitCoeff_ = 0, csdDirs_ = 0;
+  std::vector<double> csdGfaFit_; ///< CSA fit of order min(shOrder, 6) for the CSD anisotropy
+  int csdInitCoeff_ = 0, csdDirs_ = 0, csdGfaCoeff_ = 0;
   double csdLambda2_ = 0, csdMeanY_ = 0;
   std::vector<double> fit_;      ///< dwi_.size() x numCoeff_, row-major, CSA/Q-ball factors folded in
   SphereMesh sphere_;
