@@ -337,3 +337,34 @@ TEST(CSD, PhantomCrossingsAt45DegreesWithTheEstimatedResponse) {
   std::printf("  45-degree crossings at SNR 60: two peaks within 5 degrees in %zu of %zu voxels\n", good, n);
   EXPECT_GE(double(good) / double(n), 0.9);
 }
+
+TEST(CSD, ISMIWithTheCSAThresholdsOnThePhantom) {
+  // The same ISMI thresholds as the CSA model (GFA 0.35, ratio 0.6) against the phantom's truth
+  // (0 outside the bundles, 1 one bundle, 2 two), 45-degree crossing at b = 3000.
+  for (double snr : { 30.0, 20.0 }) {
+    be::PhantomParams pp;
+    pp.crossingAngle = 45;
+    pp.snr = snr;
+    pp.dimensions = { 40, 40, 8 };
+    const be::PhantomData d = be::makePhantom(pp);
+    be::HARDIModelParams mp;
+    mp.shOrder = 8;
+    const be::HARDIModel base(mp, d.bvalues, d.directions);
+    mp.csd = true;
+    mp.csdResponse = be::estimateResponse(base, d.signal.data(), d.numVoxels(), nullptr, {}).coefficients;
+    const be::HARDIModel model(mp, d.bvalues, d.directions);
+    be::HARDIModel::Workspace ws(model);
+    be::VoxelResult r;
+    size_t right[3] = { 0, 0, 0 }, total[3] = { 0, 0, 0 };
+    for (size_t v = 0; v < d.numVoxels(); ++v) {
+      model.fitVoxel(d.signal.data() + v * size_t(d.numVolumes), ws, r);
+      const int truth = std::min<int>(d.fiberCount[v], 2);
+      ++total[truth];
+      right[truth] += r.ismi == truth;
+    }
+    const double all = double(right[0] + right[1] + right[2]) / double(d.numVoxels());
+    std::printf("  CSD ISMI, 45 degrees, SNR %g: %.4f (isotropic %.3f, single %.3f, multiple %.3f)\n", snr, all,
+      double(right[0]) / total[0], double(right[1]) / total[1], double(right[2]) / total[2]);
+    EXPECT_GE(all, snr >= 30 ? 0.99 : 0.94) << snr;
+  }
+}
