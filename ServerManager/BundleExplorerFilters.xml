@@ -72,7 +72,8 @@
           the b0-normalised signal on the fitted shell: an MRtrix response file row (dwi2response)
           divided by S0. All zero (default): estimated from the data (tensor FA, see
           ResponseFAThreshold); the response used is in the output's field data "Response". Give
-          one when the data has too few single-fiber voxels.</Documentation>
+          one when the data has too few single-fiber voxels, and in parallel runs, where each
+          rank estimates it from its own piece.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="ResponseFAThreshold" command="SetResponseFAThreshold"
                             number_of_elements="1" default_values="0.7">
