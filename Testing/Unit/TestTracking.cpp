@@ -1283,7 +1283,12 @@ TEST(TrackingMRtrix, CSDModelAt45DegreesAgainstSdStream) {
   else
     EXPECT_EQ(mo.jumped, 0u);
   EXPECT_GE(to, ts - 0.01);
-  EXPECT_GE(mo.traversed, size_t(ts * double(ms.fibers)));
+  // Per seed as well (SD_STREAM's seed count is fixed, its output count random).
+  const double perSeedOurs = to * double(ours.numStreamlines()) / double(seeds.size());
+  const double perSeedSd = ts * double(sd.numStreamlines()) / 2000.0;
+  std::printf("  traversal per seed: ours %.4f (%zu seeds), SD_STREAM %.4f (2000 seeds)\n", perSeedOurs, seeds.size(),
+    perSeedSd);
+  EXPECT_GE(perSeedOurs, perSeedSd);
 
   // For context, not checked: the default CSA model on the same data and seeds.
   const be::HARDIModel csa(be::HARDIModelParams{}, d.bvalues, d.directions);
