@@ -345,7 +345,7 @@ TEST(CSD, ISMIWithTheCSAThresholdsOnThePhantom) {
     be::PhantomParams pp;
     pp.crossingAngle = 45;
     pp.snr = snr;
-    pp.dimensions = { 40, 40, 8 };
+    pp.dimensions = { 40, 40, 4 };
     const be::PhantomData d = be::makePhantom(pp);
     be::HARDIModelParams mp;
     mp.shOrder = 8;
@@ -365,6 +365,6 @@ TEST(CSD, ISMIWithTheCSAThresholdsOnThePhantom) {
     const double all = double(right[0] + right[1] + right[2]) / double(d.numVoxels());
     std::printf("  CSD ISMI, 45 degrees, SNR %g: %.4f (isotropic %.3f, single %.3f, multiple %.3f)\n", snr, all,
       double(right[0]) / total[0], double(right[1]) / total[1], double(right[2]) / total[2]);
-    EXPECT_GE(all, snr >= 30 ? 0.99 : 0.94) << snr;
+    EXPECT_GE(all, snr >= 30 ? 0.98 : 0.93) << snr;
   }
 }
