@@ -80,7 +80,7 @@ add_executable(export_csd Unit/export_csd.cpp)
 target_link_libraries(export_csd PRIVATE beCore)
 add_test(NAME csd_matches_peers
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/Python/check_csd_peers.py $<TARGET_FILE:export_csd> ${be_tmp}/csd_export)
-set_tests_properties(csd_matches_peers PROPERTIES LABELS unit TIMEOUT 600)
+set_tests_properties(csd_matches_peers PROPERTIES LABELS unit TIMEOUT 600 SKIP_RETURN_CODE 77)
 # Replaces operator new to count allocations, which ASan's allocator forbids
 # (alloc-dealloc-mismatch): normal builds only.
 if(NOT BE_SANITIZE)

@@ -187,9 +187,13 @@ def run_case(case, name):
     r_mr = rows[-1] / s0
     with open(P("resp_shell.txt"), "w") as f:
         f.write(" ".join("%.9g" % v for v in rows[-1]) + "\n")
+    # FOD and peaks only where they are scored (the crossing voxels), to keep the test short.
+    cm = np.zeros(nvox, np.uint8)
+    cm[cross] = 1
+    nib.save(nib.Nifti1Image(cm.reshape(nz, ny, nx).transpose(2, 1, 0), np.diag([2.0, 2.0, 2.0, 1.0])), P("cross.nii"))
     sh("dwi2fod csd %s %s %s -grad %s -shells %g -lmax 8 -mask %s%s"
-       % (P("dwi.nii"), P("resp_shell.txt"), P("fod.mif"), P("grad.b"), shell, P("mask.nii"), q))
-    sh("sh2peaks %s %s -num 3%s" % (P("fod.mif"), P("peaks.nii"), q))
+       % (P("dwi.nii"), P("resp_shell.txt"), P("fod.mif"), P("grad.b"), shell, P("cross.nii"), q))
+    sh("sh2peaks %s %s -num 3 -mask %s%s" % (P("fod.mif"), P("peaks.nii"), P("cross.nii"), q))
     mp = np.asarray(nib.load(P("peaks.nii")).dataobj, dtype=float).transpose(2, 1, 0, 3).reshape(nvox, 3, 3)
     mr = []
     for v in cross:
@@ -243,6 +247,10 @@ def run_case(case, name):
 
 
 def main():
+    import shutil
+    if not all(shutil.which(t) for t in ("dwi2response", "dwi2fod", "sh2peaks")):
+        print("MRtrix3 (dwi2response, dwi2fod, sh2peaks) not on PATH: skipped")
+        return 77
     exe, root = sys.argv[1], sys.argv[2]
     os.makedirs(root, exist_ok=True)
     simulate_dipy(root)
