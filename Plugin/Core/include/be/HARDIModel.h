@@ -1,5 +1,6 @@
-// Q-ball HARDI model: constant-solid-angle ODF (Aganj et al. 2010) in real symmetric spherical
-// harmonics, GFA, ODF peaks and an isotropic / single / multiple fibre classification (ISMI).
+// HARDI model: constant-solid-angle Q-ball ODF (Aganj et al. 2010) or constrained spherical
+// deconvolution FOD (Tournier et al. 2007) in real symmetric spherical harmonics, GFA, peaks
+// and an isotropic / single / multiple fibre classification (ISMI).
 //
 // Per voxel (fitVoxel):
 //   0. Masked (valid = false, every output 0, status says why): a NaN/Inf among the volumes
@@ -19,6 +20,23 @@
 //      directions (world); the ODF is the same function DIPY's descoteaux07 coefficients give.
 //      Everything below works from the coefficients rounded to float (VoxelResult::sh), so
 //      fromSH(sh) reproduces fitVoxel bit for bit.
+//   2'. CSD (csd = true; Tournier et al. 2007, as MRtrix3 dwi2fod csd): E normalised as in 1
+//      (clipped at minSignal, no CSA clip). With the single-fibre response r_l (csdResponse,
+//      be/SingleFiberResponse.h) the forward model is s_lm = k_l f_lm, k_l = sqrt(4 pi/(2l+1)) r_l
+//      (Funk-Hecke), M = B diag(k). Initial FOD: the unconstrained order-4 deconvolution
+//      (normal equations of M's order-4 columns). Then, with H the constraint directions
+//      (csdConstraintDirections, default 300, hemisphereDirections) where the FOD is below
+//      tau * (mean FOD amplitude, c_00 / sqrt(4 pi)) (tau = csdTau, default 0 as MRtrix):
+//        (M^T M + mu I + lambda^2 B_H^T B_H) f = M^T E,  lambda = csdLambda * 50 r_0 / |dirs|,
+//      mu = csdNormLambda * 2e-4 (M^T M)_00 (MRtrix's neg_lambda / norm_lambda scaling),
+//      repeated until the set H no longer changes (at most csdMaxIterations). If the initial
+//      FOD is nowhere below the threshold the unconstrained full-order solution is tried first
+//      (as DIPY). The coefficients are the FOD (MRtrix basis, world frame); steps 4-5 find its
+//      peaks the same way. The anisotropy (VoxelResult::gfa) is then the GFA of the CSA ODF of
+//      the same signal (step 2 with csa, order min(shOrder, 6), lambda), not of the FOD: the
+//      deconvolved FOD of an isotropic voxel is mostly amplified noise with a GFA of 0.7-0.85
+//      at SNR 30, while the CSA GFA separates isotropic from fibre voxels as for the CSA model
+//      (so fromSH on CSD coefficients gives the FOD's own GFA, unlike fitVoxel).
 //   3. GFA = sqrt(1 - c_00^2 / sum c_lm^2) = std / rms of the ODF over the sphere (DIPY
 //      CsaOdfFit.gfa).
 //   4. Peaks: the ODF sampled (float) on the sphere mesh's vertices (default: icosphere level 4,
@@ -40,6 +58,10 @@
 //   class 1 (single)    otherwise.
 //   ISMIIndex = GFA / ismiGFAThreshold in [0, 1) for class 0, 1 + r in [1, 2] otherwise, so
 //   class = ISMIIndex < 1 ? 0 : ISMIIndex >= 1 + ismiMultipleRatio ? 2 : 1.
+//   Per model: the GFA threshold applies to the CSA GFA for both CSA and CSD (see 2'), so the
+//   same value (0.35 at b = 3000) holds; the ratio r is of FOD peaks for CSD, whose second
+//   lobes are sharper and whose spurious lobes smaller than the ODF's, so 0.6 holds as well
+//   (ISMI accuracy on the 45-degree phantom at SNR 60: see Testing/Python/test_hardi_model.py).
 //
 // Thread safety: the model is immutable after construction; fitVoxel and fromSH are const and
 // may run concurrently, each thread with its own Workspace. They do not allocate or throw for any
@@ -60,6 +82,19 @@ struct HARDIModelParams {
   int shOrder = 6;                     ///< even, 2..8
   double lambda = 0.006;               ///< Laplace-Beltrami regularisation (DIPY `smooth`), >= 0
   bool csa = true;                     ///< false: plain Q-ball (Descoteaux 2007, DIPY QballModel)
+  /// true: constrained spherical deconvolution (csa and lambda are then unused), see above.
+  bool csd = false;
+  /// CSD: zonal coefficients r_l (l = 0, 2, ..., at least shOrder) of the single-fibre response,
+  /// the b0-normalised signal on the fitted shell (be/SingleFiberResponse.h); r_0 > 0. Extra
+  /// coefficients beyond shOrder are ignored.
+  std::vector<double> csdResponse;
+  double csdLambda = 1.0;              ///< weight of the non-negativity rows (MRtrix neg_lambda), > 0
+  double csdNormLambda = 1.0;          ///< minimum-norm regularisation (MRtrix norm_lambda), >= 0
+  /// FOD amplitudes below tau * mean amplitude are constrained, in [0, 1): 0 as MRtrix
+  /// (threshold 0); DIPY uses 0.1.
+  double csdTau = 0.0;
+  int csdMaxIterations = 50;           ///< >= 1
+  int csdConstraintDirections = 300;   ///< constraint directions (hemisphereDirections), 50..2000
   double b0Threshold = 50.0;           ///< volumes with b <= this are b0 (DIPY's default)
   /// b-value of the shell to fit (within shellTolerance); 0: the shell with the most volumes
   /// (ties: the larger b). Volumes that are neither b0 nor in the shell are ignored.
@@ -123,6 +158,8 @@ public:
     std::vector<double> y_, coeff_;
     std::vector<float> odf_;
     std::vector<uint32_t> candidates_;
+    std::vector<double> q_, chol_, fod_, h_; ///< CSD
+    std::vector<uint8_t> small_, smallPrev_, inSet_;  ///< CSD
   };
 
   /// Model for DWI data: bvalues/directions per volume (world unit vectors; b0 rows may be
@@ -154,20 +191,34 @@ public:
   double shellBValue() const { return shellB_; }                 ///< b of the fitted shell
   const std::vector<int>& shellVolumes() const { return dwi_; }  ///< volumes fitted
   const std::vector<int>& b0Volumes() const { return b0_; }
+  const std::vector<double>& bValues() const { return bvalues_; }                    ///< per volume
+  const std::vector<std::array<double, 3>>& directions() const { return directions_; } ///< per volume, unit (b0: as given)
 
 private:
   template <typename T> void fitImpl(const T* signal, Workspace& ws, VoxelResult& out) const;
-  void analyse(Workspace& ws, VoxelResult& out) const;
+  void analyse(Workspace& ws, VoxelResult& out, double gfaOverride = -1.0) const;
   double evaluate(const double* c, const double* u) const;
   void refine(const double* c, double* u, double& value) const;
   void checkWorkspace(const Workspace& ws) const;
   void setUpSphere(SphereMesh sphere);
+  void setUpCSD(const std::vector<std::array<double, 3>>& shellDirs);
+  bool deconvolve(Workspace& ws) const;
 
   HARDIModelParams params_;
   int numCoeff_ = 0;
   int numVolumes_ = 0;
   double shellB_ = 0;
   std::vector<int> b0_, dwi_;
+  std::vector<double> bvalues_;
+  std::vector<std::array<double, 3>> directions_;
+  // CSD (Tournier 2007): M = B diag(k), k_l = sqrt(4 pi / (2l+1)) r_l.
+  std::vector<double> csdM_;      ///< dwi_.size() x numCoeff_, row-major
+  std::vector<double> csdP_;      ///< M^T M, numCoeff_ x numCoeff_
+  std::vector<double> csdInit_;   ///< inverse of the order-4 block of P (initial estimate)
+  std::vector<double> csdB_;      ///< constraint directions x numCoeff_, row-major
+  std::vector<double> csdGfaFit_; ///< CSA fit of order min(shOrder, 6) for the CSD anisotropy
+  int csdInitCoeff_ = 0, csdDirs_ = 0, csdGfaCoeff_ = 0;
+  double csdLambda2_ = 0, csdMeanY_ = 0;
   std::vector<double> fit_;      ///< dwi_.size() x numCoeff_, row-major, CSA/Q-ball factors folded in
   SphereMesh sphere_;
   std::vector<float> sampling_;  ///< sphere vertices x numCoeff_, column-major (one column per coefficient)
