@@ -105,3 +105,13 @@ if(BE_PARAVIEW)
   be_add_test(gui_fiber_hull pvpython 180 ${be_harness}/gui_shot.sh ${be_py}/test_gui_fiber_hull.py ${be_out}/gui_fiber_hull_screen.png)
   set_tests_properties(gui_fiber_hull PROPERTIES ENVIRONMENT "${be_env};BE_GUI_SEARCH=plane")
 endif()
+
+# --- the demo and the figure examples (issue 8) ---------------------------------------------
+# each examples/figN_*.py run standalone on the phantom; its images checked for the colors
+# the figure must show
+foreach(f fig1_streamtubes fig2_color_codings fig3_marker_cutaway fig4_view_center_cutaway
+          fig5_view_vector_cutaway fig6_intersection fig7_plane fig9_distance_two_bundles)
+  be_add_pvpython(example_${f} render 120 test_example.py ${f})
+endforeach()
+# scripts/demo.py end to end, then its state file reopened with LoadState and rendered
+be_add_test(demo_phantom render 300 ${be_py}/test_demo.sh ${be_out}/demo)
