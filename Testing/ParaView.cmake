@@ -115,3 +115,5 @@ foreach(f fig1_streamtubes fig2_color_codings fig3_marker_cutaway fig4_view_cent
 endforeach()
 # scripts/demo.py end to end, then its state file reopened with LoadState and rendered
 be_add_test(demo_phantom render 300 ${be_py}/test_demo.sh ${be_out}/demo)
+# the real-data recipe on a DIPY-simulated DWI (NIfTI + bvals/bvecs)
+be_add_pvpython(example_real_data_dipy render 180 test_real_data.py ${BE_PYTHON})
