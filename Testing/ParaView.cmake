@@ -116,4 +116,6 @@ endforeach()
 # scripts/demo.py end to end, then its state file reopened with LoadState and rendered
 be_add_test(demo_phantom render 300 ${be_py}/test_demo.sh ${be_out}/demo)
 # the real-data recipe on a DIPY-simulated DWI (NIfTI + bvals/bvecs)
-be_add_pvpython(example_real_data_dipy render 180 test_real_data.py ${BE_PYTHON})
+be_add_pvpython(example_real_data_dipy render 180 test_real_data.py ${BE_PYTHON} dwi)
+# ... and from DIPY's own SH fit of it (SHImageReader, descoteaux07 basis)
+be_add_pvpython(example_real_data_dipy_sh render 180 test_real_data.py ${BE_PYTHON} sh)

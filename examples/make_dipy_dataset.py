@@ -6,7 +6,8 @@ eigenvalues 1.7e-3/0.3e-3/0.3e-3, CSF-like isotropic background), b=3000 s/mm^2 
 directions + 2 b0, Rician noise SNR 30, 2 mm voxels, an affine with the origin off centre.
 
 Usage: python3 examples/make_dipy_dataset.py OUTDIR
-    -> OUTDIR/dwi.nii.gz, OUTDIR/dwi.bval, OUTDIR/dwi.bvec (FSL conventions)
+    -> OUTDIR/dwi.nii.gz, OUTDIR/dwi.bval, OUTDIR/dwi.bvec (FSL conventions), and
+       OUTDIR/sh_dipy.nii.gz: DIPY's own CSA ODF fit of it (order 6, descoteaux07 basis)
 """
 import os
 import sys
@@ -70,5 +71,12 @@ fsl = bvecs.copy()
 fsl[:, 0] *= -1
 np.savetxt(os.path.join(out, "dwi.bval"), bvals[None], fmt="%g")
 np.savetxt(os.path.join(out, "dwi.bvec"), fsl.T, fmt="%.6f")
-print("wrote %s/dwi.nii.gz (%s, %d volumes), dwi.bval, dwi.bvec; bundle 0 along x, bundle 1 "
+# As a DIPY user would: read the FSL files back, fit DIPY's CSA ODF (order 6, descoteaux07
+# basis) and save its coefficients: an SH image from outside this project.
+from dipy.io.gradients import read_bvals_bvecs
+from dipy.reconst.shm import CsaOdfModel
+fb, fv = read_bvals_bvecs(os.path.join(out, "dwi.bval"), os.path.join(out, "dwi.bvec"))
+fit = CsaOdfModel(gradient_table(fb, fv), 6).fit(noisy.reshape(dims + (len(bvals),)))
+nib.save(nib.Nifti1Image(fit.shm_coeff.astype(np.float32), affine), os.path.join(out, "sh_dipy.nii.gz"))
+print("wrote %s/dwi.nii.gz (%s, %d volumes), dwi.bval, dwi.bvec, sh_dipy.nii.gz; bundle 0 along x, bundle 1 "
       "at 70 degrees, crossing at world (0, 0, 0)" % (out, dims, len(bvals)))

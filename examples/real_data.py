@@ -3,6 +3,8 @@ paper's figures, through the same pipeline as the phantom demo.
 
     pvpython examples/real_data.py OUTDIR --dwi dwi.nii.gz \\
         --seed0=X,Y,Z,R --seed1=X,Y,Z,R          # world (RAS mm) seed spheres, one per bundle
+    pvpython examples/real_data.py OUTDIR --sh fod.nii.gz [--basis "DIPY descoteaux07"] \
+        --seed0=... --seed1=...                  # an SH/FOD image (MRtrix dwi2fod, DIPY)
     pvpython examples/real_data.py OUTDIR --tracts cst.tck cc.trk   # skip modeling/tracking
 
 bvals/bvecs are found beside the image (<stem>.bval/.bvec, <stem>.bvals/.bvecs, bvals/bvecs)
@@ -36,6 +38,8 @@ def sphere(text):
 # one argument X,Y,Z,R written as --seed0=X,Y,Z,R (pvpython takes "-25" for its own option)
 ap.add_argument("--seed0", type=sphere, metavar="X,Y,Z,R")
 ap.add_argument("--seed1", type=sphere, metavar="X,Y,Z,R")
+ap.add_argument("--sh", help="SH/FOD NIfTI instead of --dwi (MRtrix dwi2fod or DIPY)")
+ap.add_argument("--basis", default="MRtrix", choices=["MRtrix", "DIPY descoteaux07"])
 ap.add_argument("--tracts", nargs=2, metavar=("BUNDLE0", "BUNDLE1"))
 args = ap.parse_args()
 os.makedirs(args.out, exist_ok=True)
@@ -46,12 +50,17 @@ if args.tracts:
     b0 = TractogramReader(registrationName="Bundle0", FileNames=[args.tracts[0]])
     b1 = TractogramReader(registrationName="Bundle1", FileNames=[args.tracts[1]])
 else:
-    if not (args.dwi and args.seed0 and args.seed1):
-        sys.exit("give --dwi with --seed0 and --seed1, or --tracts")
-    be.progress("reading %s" % args.dwi)
-    dwi = DWIReader(registrationName="DWI", FileNames=[args.dwi], BValuesFile=args.bvals,
-                    BVectorsFile=args.bvecs)
-    be.progress("HARDI model: CSA Q-ball ODF, GFA, peaks, ISMI")
+    if not ((args.dwi or args.sh) and args.seed0 and args.seed1):
+        sys.exit("give --dwi or --sh with --seed0 and --seed1, or --tracts")
+    if args.sh:
+        be.progress("reading %s (%s basis)" % (args.sh, args.basis))
+        dwi = SHImageReader(registrationName="SH", FileNames=[args.sh], Basis=args.basis)
+        be.progress("HARDI model on the SH image (no fit): GFA, peaks, ISMI")
+    else:
+        be.progress("reading %s" % args.dwi)
+        dwi = DWIReader(registrationName="DWI", FileNames=[args.dwi], BValuesFile=args.bvals,
+                        BVectorsFile=args.bvecs)
+        be.progress("HARDI model: CSA Q-ball ODF, GFA, peaks, ISMI")
     model = HARDIModel(registrationName="HARDIModel", Input=dwi)
     model.UpdatePipeline()
     be.progress("tracking from the two seed spheres")

@@ -3,7 +3,10 @@
 Rician noise, FSL bvals/bvecs beside the NIfTI): the tracked bundles follow the simulated
 axes (mean |tangent . axis| > 0.95 each), and every image shows what its figure must show.
 
-Usage: pvpython test_real_data.py PYTHON   (a python3 with DIPY and nibabel)
+Mode "sh": the same from DIPY's own CSA ODF fit of that data (sh_dipy.nii.gz, descoteaux07
+basis, fitted against the FSL bvecs) through SHImageReader instead of the DWI.
+
+Usage: pvpython test_real_data.py PYTHON [dwi|sh]   (PYTHON: a python3 with DIPY and nibabel)
 """
 import math
 import os
@@ -19,16 +22,18 @@ from paraview.simple import FindSource
 from vtkmodules.util.numpy_support import vtk_to_numpy
 
 python = sys.argv[1]
+mode = sys.argv[2] if len(sys.argv) > 2 else "dwi"
 root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-data = os.path.join(betest.OUTPUT, "dipy_dataset")
-out = os.path.join(betest.OUTPUT, "real_data")
+data = os.path.join(betest.OUTPUT, "dipy_dataset_" + mode)
+out = os.path.join(betest.OUTPUT, "real_data_" + mode)
 subprocess.check_call([python, os.path.join(root, "examples", "make_dipy_dataset.py"), data])
 for p in os.listdir(out) if os.path.isdir(out) else []:
     if p.startswith("real_"):
         os.remove(os.path.join(out, p))
 os.environ["BE_PLUGIN"] = betest.PLUGIN
-sys.argv = ["real_data.py", out, "--dwi", os.path.join(data, "dwi.nii.gz"),
-            "--seed0=-25,0,0,5", "--seed1=12,30,0,5"]
+source = (["--dwi", os.path.join(data, "dwi.nii.gz")] if mode == "dwi" else
+          ["--sh", os.path.join(data, "sh_dipy.nii.gz"), "--basis=DIPY descoteaux07"])
+sys.argv = ["real_data.py", out] + source + ["--seed0=-25,0,0,5", "--seed1=12,30,0,5"]
 runpy.run_path(os.path.join(root, "examples", "real_data.py"), run_name="__main__")
 
 a = math.radians(70.0)
