@@ -115,6 +115,8 @@ foreach(f fig1_streamtubes fig2_color_codings fig3_marker_cutaway fig4_view_cent
 endforeach()
 # scripts/demo.py end to end, then its state file reopened with LoadState and rendered
 be_add_test(demo_phantom render 300 ${be_py}/test_demo.sh ${be_out}/demo)
+# the same against a pvserver (scripts/demo.sh --server)
+be_add_test(clientserver_demo clientserver 300 ${be_py}/test_demo.sh ${be_out}/demo_server --server)
 # the real-data recipe on a DIPY-simulated DWI (NIfTI + bvals/bvecs)
 be_add_pvpython(example_real_data_dipy render 180 test_real_data.py ${BE_PYTHON} dwi)
 # ... and from DIPY's own SH fit of it (SHImageReader, descoteaux07 basis)
