@@ -319,7 +319,8 @@ def main():
                   % (r, 1e3 * t["median_s"], t["frames"], 1e3 * t["min_s"], 1e3 * t["max_s"],
                      1e3 * t["first_s"], mem["rss_mb"], mem["buffers_mb"]))
         st = timing["routes"].get("streamtubes")
-        if not st:
+        if not st or not ({"tubefilter", "linestubes"} & set(routes)):
+            ok = False  # nothing to compare against: no target can be claimed
             continue
         if "tubefilter" in routes:
             tf = timing["routes"]["tubefilter"]
