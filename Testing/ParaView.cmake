@@ -43,7 +43,7 @@ function(be_add_pvpython name label timeout script)
 endfunction()
 
 # --- pvpython: the public API ---------------------------------------------------------------
-foreach(t plugin_proxies io_nibabel writers bad_input sh_dipy tracking colormaps hardi_model)
+foreach(t plugin_proxies io_nibabel writers bad_input sh_dipy tracking tracking_interactive colormaps hardi_model)
   if(EXISTS ${be_py}/test_${t}.py)
     be_add_pvpython(pvpython_${t} pvpython 300 test_${t}.py)
   endif()

@@ -1,0 +1,225 @@
+#!/usr/bin/env pvpython
+"""Tracking scores on the crossing phantom against MRtrix3 and DIPY (issue 4, "Correct on
+phantoms with known truth"); prints one table row per phantom and tool.
+
+For each crossing angle (--angles) and SNR (--snrs): HARDIPhantom (default grid, 60 directions
+at b = 3000), --seeds points uniform in a sphere (radius --radius) on bundle 0's axis at x = -24
+mm (bundle 0 runs along x). Every tool gets the same step (0.5 mm), angle (45 degrees per step),
+lengths (10..300 mm) and white-matter mask (FiberCount > 0):
+- ours CSA / ours CSD: HARDIModel(Model=...) -> FiberTracking(Seeds = the seed points, Mask);
+- MRtrix: dwi2response fa -> dwi2fod csd -> tckgen -algorithm SD_STREAM -seed_sphere (same
+  sphere and seed count; tckgen takes no point list) -cutoff 0.1;
+- DIPY 1.6: CsaOdfModel(order 6) -> DeterministicMaximumDirectionGetter.from_shcoeff
+  (default_sphere) -> LocalTracking(BinaryStoppingCriterion(mask), the same seed points).
+Scores, per output fiber (>= MinLength), computed here the same way for all four:
+- traverse: both ends within one voxel of the volume's faces and no jump (crossed the crossing
+  and stayed in bundle 0);
+- jump: some point in the other bundle's voxels outside bundle 0's mask dilated by one voxel
+  (3x3x3);
+- in dil.: share of all fiber points inside bundle 0's dilated mask;
+- angle: mean angle (degrees) of the fiber tangents (central differences) to x, the truth.
+The "per seed" column is output fibers / seeds (SD_STREAM drops many seeds).
+
+    pvpython Testing/Python/check_tracking_scores.py \
+        --plugin BUILD/lib/paraview-5.11/plugins/BundleExplorer/BundleExplorer.so [--tmpdir /tmp]
+"""
+import argparse
+import os
+import subprocess
+import tempfile
+
+import numpy as np
+
+ap = argparse.ArgumentParser()
+ap.add_argument("--plugin", required=True)
+ap.add_argument("--tmpdir", default=tempfile.gettempdir())
+ap.add_argument("--angles", type=float, nargs="+", default=[90, 60, 45])
+ap.add_argument("--snrs", type=float, nargs="+", default=[20, 30])
+ap.add_argument("--seeds", type=int, default=500)
+ap.add_argument("--radius", type=float, default=5.0)
+args = ap.parse_args()
+
+from paraview.simple import *  # noqa: E402
+from paraview import servermanager as sm  # noqa: E402
+from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy  # noqa: E402
+from vtkmodules.vtkCommonCore import vtkPoints  # noqa: E402
+from vtkmodules.vtkCommonDataModel import vtkPolyData  # noqa: E402
+
+LoadPlugin(args.plugin, remote=False, ns=globals())
+work = os.path.join(args.tmpdir, "check_tracking_scores")
+os.makedirs(work, exist_ok=True)
+P = lambda n: os.path.join(work, n)  # noqa: E731
+STEP, ANGLE, MINLEN, MAXLEN = 0.5, 45.0, 10.0, 300.0
+CENTER = np.array([-24.0, 0.0, 0.0])
+
+DIPY_CHILD = r"""
+import sys, warnings
+import numpy as np
+warnings.simplefilter("ignore")
+from dipy.core.gradients import gradient_table
+from dipy.data import default_sphere
+from dipy.direction import DeterministicMaximumDirectionGetter
+from dipy.reconst.shm import CsaOdfModel
+from dipy.tracking.local_tracking import LocalTracking
+from dipy.tracking.stopping_criterion import BinaryStoppingCriterion
+from dipy.tracking.streamline import Streamlines
+w = sys.argv[1]
+z = np.load(w + "/dipy_in.npz")
+nx, ny, nz = (int(v) for v in z["dims"])
+h, o = float(z["h"]), z["origin"]
+data = z["dwi"].reshape(nz, ny, nx, -1).transpose(2, 1, 0, 3)
+wm = z["wm"].reshape(nz, ny, nx).transpose(2, 1, 0) > 0
+gtab = gradient_table(z["bvals"], z["bvecs"])
+affine = np.array([[h, 0, 0, o[0]], [0, h, 0, o[1]], [0, 0, h, o[2]], [0, 0, 0, 1.0]])
+fit = CsaOdfModel(gtab, 6, smooth=0.006).fit(data, mask=wm)
+dg = DeterministicMaximumDirectionGetter.from_shcoeff(fit.shm_coeff, max_angle=float(z["angle"]), sphere=default_sphere)
+sl = Streamlines(LocalTracking(dg, BinaryStoppingCriterion(wm), z["seeds"], affine, step_size=float(z["step"]),
+                               maxlen=int(float(z["maxlen"]) / float(z["step"])), return_all=True))
+off = np.concatenate([[0], np.cumsum([len(s) for s in sl])]).astype(np.int64)
+np.savez(w + "/dipy_out.npz", pts=np.concatenate(list(sl)) if len(sl) else np.zeros((0, 3)), off=off)
+"""
+
+
+def write_mif(path, data, volumes, dims, h, origin, extra=()):
+    hdr = "mrtrix image\ndim: %d,%d,%d%s\n" % (dims[0], dims[1], dims[2], ",%d" % volumes if volumes > 1 else "")
+    hdr += "vox: %g,%g,%g%s\n" % (h, h, h, ",1" if volumes > 1 else "")
+    hdr += "layout: +1,+2,+3,+0\n" if volumes > 1 else "layout: +0,+1,+2\n"
+    hdr += "datatype: Float32LE\n"
+    for r in range(3):
+        hdr += "transform: %d,%d,%d,%.17g\n" % (r == 0, r == 1, r == 2, origin[r])
+    hdr += "".join(e + "\n" for e in extra)
+    off = ((len(hdr) + 64) // 16 + 1) * 16
+    hdr += "file: . %d\nEND\n" % off
+    with open(path, "wb") as f:
+        f.write(hdr.encode().ljust(off, b"\0"))
+        f.write(np.ascontiguousarray(data, dtype="<f4").tobytes())
+
+
+def read_tck(path):
+    raw = open(path, "rb").read()
+    head = raw[:raw.index(b"END\n")].decode("latin-1")
+    off = int([ln for ln in head.splitlines() if ln.startswith("file:")][0].split()[2])
+    assert "Float32LE" in head, head
+    v = np.frombuffer(raw[off:], "<f4").reshape(-1, 3)
+    fibers, cur = [], []
+    for p in v:
+        if np.isinf(p[0]):
+            break
+        if np.isnan(p[0]):
+            fibers.append(np.array(cur))
+            cur = []
+        else:
+            cur.append(p)
+    return fibers
+
+
+def from_offsets(pts, off):
+    return [pts[off[i]:off[i + 1]] for i in range(len(off) - 1)]
+
+
+def score(fibers, dims, h, origin, bundle, nseeds):
+    nx, ny, nz = dims
+    b0 = (bundle & 1).reshape(nz, ny, nx).astype(bool)
+    other = (bundle & ~1).reshape(nz, ny, nx) != 0
+    pad = np.pad(b0, 1)
+    dil = np.zeros_like(b0)
+    for dz in range(3):
+        for dy in range(3):
+            for dx in range(3):
+                dil |= pad[dz:dz + nz, dy:dy + ny, dx:dx + nx]
+    half = h * np.array(dims) / 2.0
+    center = np.asarray(origin) + h * (np.array(dims) - 1) / 2.0
+    fibers = [f for f in fibers if len(f) > 1 and np.sum(np.linalg.norm(np.diff(f, axis=0), axis=1)) >= MINLEN - 1e-3]
+    trav = jump = inn = npts = 0
+    angles = []
+    for f in fibers:
+        idx = np.clip(np.floor((f - origin) / h + 0.5).astype(int), 0, np.array(dims) - 1)
+        ind = dil[idx[:, 2], idx[:, 1], idx[:, 0]]
+        jumped = bool(np.any(~ind & other[idx[:, 2], idx[:, 1], idx[:, 0]]))
+        near = lambda p: bool(np.any(np.abs(p - center) >= half - h))  # noqa: E731
+        trav += (near(f[0]) and near(f[-1]) and not jumped)
+        jump += jumped
+        inn += int(ind.sum())
+        npts += len(f)
+        t = np.gradient(f, axis=0)
+        t /= np.maximum(np.linalg.norm(t, axis=1, keepdims=True), 1e-12)
+        angles.append(np.degrees(np.arccos(np.clip(np.abs(t[:, 0]), 0, 1))))
+    n = len(fibers)
+    a = np.concatenate(angles) if angles else np.zeros(0)
+    return dict(n=n, perseed=n / nseeds, trav=trav / max(n, 1), jump=jump / max(n, 1), inn=inn / max(npts, 1),
+                angle=float(a.mean()) if len(a) else float("nan"))
+
+
+def fibers_of(src):
+    pd = sm.Fetch(src)
+    if pd is None or pd.GetNumberOfPoints() == 0:
+        return []
+    pts = vtk_to_numpy(pd.GetPoints().GetData()).astype(np.float64)
+    off = vtk_to_numpy(pd.GetLines().GetOffsetsArray()).astype(np.int64)
+    return from_offsets(pts, off)
+
+
+rows = []
+rng = np.random.default_rng(7)
+for snr in args.snrs:
+    for angle in args.angles:
+        ph = HARDIPhantom(CrossingAngle=angle, SNR=snr, NumberOfDirections=60)
+        img = sm.Fetch(ph)
+        dims, h, origin = img.GetDimensions(), img.GetSpacing()[0], np.array(img.GetOrigin())
+        pdat = img.GetPointData()
+        dwi = vtk_to_numpy(pdat.GetArray("DWI")).astype(np.float32)
+        wm = (vtk_to_numpy(pdat.GetArray("FiberCount")) > 0).astype(np.float32)
+        bundle = vtk_to_numpy(pdat.GetArray("BundleMask")).astype(np.int64)
+        bvals = vtk_to_numpy(img.GetFieldData().GetArray("BValues")).astype(np.float64).ravel()
+        bvecs = vtk_to_numpy(img.GetFieldData().GetArray("GradientDirections")).astype(np.float64).reshape(-1, 3)
+        u = rng.normal(size=(args.seeds, 3))
+        u /= np.linalg.norm(u, axis=1, keepdims=True)
+        seeds = CENTER + u * (args.radius * rng.random(args.seeds) ** (1 / 3))[:, None]
+        tag = "%g deg, SNR %g" % (angle, snr)
+
+        vp = vtkPoints()
+        vp.SetData(numpy_to_vtk(seeds, deep=1))
+        spd = vtkPolyData()
+        spd.SetPoints(vp)
+        seedsrc = TrivialProducer()
+        seedsrc.GetClientSideObject().SetOutput(spd)
+        mask = PassArrays(Input=ph, PointDataArrays=["FiberCount"], CellDataArrays=[], FieldDataArrays=[])
+        for model_name in ("CSA", "CSD"):
+            model = HARDIModel(Input=ph, Model=model_name)
+            trk = FiberTracking(Input=model, Seeds=seedsrc, Mask=mask, SeedType="Seeds input", StepSize=STEP,
+                                MaxAngle=ANGLE, MinLength=MINLEN, MaxLength=MAXLEN)
+            rows.append((tag, "ours %s" % model_name, score(fibers_of(trk), dims, h, origin, bundle, args.seeds)))
+            Delete(trk)
+            Delete(model)
+
+        scheme = ["dw_scheme: %.9g,%.9g,%.9g,%g" % (g[0], g[1], g[2], b) for g, b in zip(bvecs, bvals)]
+        write_mif(P("dwi.mif"), dwi, dwi.shape[1], dims, h, origin, scheme)
+        write_mif(P("wm.mif"), wm, 1, dims, h, origin)
+        q = lambda c: subprocess.run(c + " -quiet -force -nthreads 2", shell=True, check=True,  # noqa: E731
+                                     stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                     env=dict(os.environ, MRTRIX_RNG_SEED="1"))
+        q("dwi2response fa %s %s -mask %s" % (P("dwi.mif"), P("resp.txt"), P("wm.mif")))
+        q("dwi2fod csd %s %s %s -mask %s" % (P("dwi.mif"), P("resp.txt"), P("fod.mif"), P("wm.mif")))
+        q("tckgen %s %s -algorithm SD_STREAM -seed_sphere %g,%g,%g,%g -seeds %d -select 0 -step %g -angle %g "
+          "-minlength %g -maxlength %g -cutoff 0.1 -mask %s" % (P("fod.mif"), P("sd.tck"), *CENTER, args.radius,
+                                                               args.seeds, STEP, ANGLE, MINLEN, MAXLEN, P("wm.mif")))
+        rows.append((tag, "MRtrix SD_STREAM", score(read_tck(P("sd.tck")), dims, h, origin, bundle, args.seeds)))
+
+        np.savez(P("dipy_in.npz"), dims=np.array(dims), h=h, origin=origin, dwi=dwi, wm=wm, bvals=bvals, bvecs=bvecs,
+                 seeds=seeds, angle=ANGLE, step=STEP, maxlen=MAXLEN)
+        subprocess.run(["/usr/bin/python3", "-c", DIPY_CHILD, work], check=True,
+                       env=dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1"))
+        z = np.load(P("dipy_out.npz"))
+        rows.append((tag, "DIPY deterministic", score(from_offsets(z["pts"], z["off"]), dims, h, origin, bundle,
+                                                       args.seeds)))
+        for r in rows[-4:]:
+            print("%-18s %-18s %s" % (r[0], r[1], r[2]), flush=True)
+        Delete(mask)
+        Delete(seedsrc)
+        Delete(ph)
+
+print("\n| phantom | tool | fibers (per seed) | traverse & stay | jump | points in dilated mask | mean angle to truth |")
+print("|---|---|---|---|---|---|---|")
+for tag, tool, m in rows:
+    print("| %s | %s | %d (%.2f) | %.1f%% | %.1f%% | %.1f%% | %.2f° |" % (
+        tag, tool, m["n"], m["perseed"], 100 * m["trav"], 100 * m["jump"], 100 * m["inn"], m["angle"]))
