@@ -2,8 +2,13 @@
 """Tracking scores on the crossing phantom against MRtrix3 and DIPY (issue 4, "Correct on
 phantoms with known truth"); prints one table row per phantom and tool.
 
-For each crossing angle (--angles) and SNR (--snrs): HARDIPhantom (default grid, 60 directions
-at b = 3000), --seeds points uniform in a sphere (radius --radius) on bundle 0's axis at x = -24
+For each source (--sources), crossing angle (--angles) and SNR (--snrs): "phantom" is
+HARDIPhantom (default grid 40 x 40 x 20, 2 mm voxels, 60 directions at b = 3000, one b0);
+"dipy" is the same geometry (bundle fractions and directions of the SNR-0 phantom) with the
+signal simulated by DIPY's multi_tensor (fibre tensor eigenvalues 1.7, 0.3, 0.3 um^2/ms,
+isotropic 0.9 um^2/ms elsewhere, S0 100, Rician noise sigma = S0/SNR), written as NIfTI + FSL
+bvals/bvecs and read back through DWIReader (its gradients checked against the phantom's).
+--seeds points uniform in a sphere (radius --radius) on bundle 0's axis at x = -24
 mm (bundle 0 runs along x). Every tool gets the same step (0.5 mm), angle (45 degrees per step),
 lengths (10..300 mm) and white-matter mask (FiberCount > 0):
 - ours CSA / ours CSD: HARDIModel(Model=...) -> FiberTracking(Seeds = the seed points, Mask);
@@ -37,6 +42,7 @@ ap.add_argument("--angles", type=float, nargs="+", default=[90, 60, 45])
 ap.add_argument("--snrs", type=float, nargs="+", default=[20, 30])
 ap.add_argument("--seeds", type=int, default=500)
 ap.add_argument("--radius", type=float, default=5.0)
+ap.add_argument("--sources", nargs="+", default=["phantom", "dipy"], choices=["phantom", "dipy"])
 args = ap.parse_args()
 
 from paraview.simple import *  # noqa: E402
@@ -77,6 +83,43 @@ sl = Streamlines(LocalTracking(dg, BinaryStoppingCriterion(wm), z["seeds"], affi
                                maxlen=int(float(z["maxlen"]) / float(z["step"])), return_all=True))
 off = np.concatenate([[0], np.cumsum([len(s) for s in sl])]).astype(np.int64)
 np.savez(w + "/dipy_out.npz", pts=np.concatenate(list(sl)) if len(sl) else np.zeros((0, 3)), off=off)
+"""
+
+
+SIM_CHILD = r"""
+import sys
+import nibabel as nib
+import numpy as np
+from dipy.core.gradients import gradient_table
+from dipy.sims.voxel import multi_tensor
+w, snr, seed = sys.argv[1], float(sys.argv[2]), int(sys.argv[3])
+z = np.load(w + "/sim_in.npz")
+nx, ny, nz = (int(v) for v in z["dims"])
+h, o = float(z["h"]), z["origin"]
+bvals, g = z["bvals"], z["bvecs"]
+gtab = gradient_table(bvals, g)
+rng = np.random.default_rng(seed)
+out = np.zeros((nx * ny * nz, len(bvals)), np.float32)
+fiber = np.array([1.7e-3, 0.3e-3, 0.3e-3])
+for v in range(nx * ny * nz):
+    fr, td = z["fractions"][v], z["directions"][v].reshape(3, 3)
+    keep = fr > 0
+    if keep.any():
+        mevals = np.tile(fiber, (int(keep.sum()), 1))
+        frac = 100.0 * fr[keep] / fr[keep].sum()
+        sig, _ = multi_tensor(gtab, mevals, S0=100.0, angles=td[keep], fractions=frac, snr=None)
+    else:
+        sig, _ = multi_tensor(gtab, np.array([[0.9e-3] * 3]), S0=100.0, angles=[(0, 0)], fractions=[100], snr=None)
+    if snr > 0:  # Rician, sigma = S0 / SNR
+        s = 100.0 / snr
+        sig = np.hypot(sig + rng.normal(0, s, sig.shape), rng.normal(0, s, sig.shape))
+    out[v] = sig
+vol = out.reshape(nz, ny, nx, -1).transpose(2, 1, 0, 3)
+affine = np.array([[h, 0, 0, o[0]], [0, h, 0, o[1]], [0, 0, h, o[2]], [0, 0, 0, 1.0]])
+nib.save(nib.Nifti1Image(vol, affine), w + "/sim.nii.gz")
+np.savetxt(w + "/sim.bval", bvals[None], fmt="%g")
+# FSL bvecs: voxel axes with x flipped for a positive-determinant affine (here: world with -x).
+np.savetxt(w + "/sim.bvec", (g * np.array([-1.0, 1.0, 1.0])).T, fmt="%.8f")
 """
 
 
@@ -161,21 +204,39 @@ def fibers_of(src):
 
 rows = []
 rng = np.random.default_rng(7)
-for snr in args.snrs:
+def dwi_arrays(src):
+    img = sm.Fetch(src)
+    pdat = img.GetPointData()
+    return (img, vtk_to_numpy(pdat.GetArray("DWI")).astype(np.float32),
+            vtk_to_numpy(img.GetFieldData().GetArray("BValues")).astype(np.float64).ravel(),
+            vtk_to_numpy(img.GetFieldData().GetArray("GradientDirections")).astype(np.float64).reshape(-1, 3))
+
+
+for source, snr in [(a, b) for a in args.sources for b in args.snrs]:
     for angle in args.angles:
-        ph = HARDIPhantom(CrossingAngle=angle, SNR=snr, NumberOfDirections=60)
-        img = sm.Fetch(ph)
+        # Geometry (bundle masks, white matter) from the phantom; the signal from the phantom or
+        # simulated by DIPY's multi_tensor on the same geometry and read back through DWIReader.
+        geo = HARDIPhantom(CrossingAngle=angle, SNR=0 if source == "dipy" else snr, NumberOfDirections=60)
+        img, dwi, bvals, bvecs = dwi_arrays(geo)
         dims, h, origin = img.GetDimensions(), img.GetSpacing()[0], np.array(img.GetOrigin())
         pdat = img.GetPointData()
-        dwi = vtk_to_numpy(pdat.GetArray("DWI")).astype(np.float32)
         wm = (vtk_to_numpy(pdat.GetArray("FiberCount")) > 0).astype(np.float32)
         bundle = vtk_to_numpy(pdat.GetArray("BundleMask")).astype(np.int64)
-        bvals = vtk_to_numpy(img.GetFieldData().GetArray("BValues")).astype(np.float64).ravel()
-        bvecs = vtk_to_numpy(img.GetFieldData().GetArray("GradientDirections")).astype(np.float64).reshape(-1, 3)
+        ph = geo
+        if source == "dipy":
+            np.savez(P("sim_in.npz"), dims=np.array(dims), h=h, origin=origin, bvals=bvals, bvecs=bvecs,
+                     fractions=vtk_to_numpy(pdat.GetArray("Fractions")),
+                     directions=vtk_to_numpy(pdat.GetArray("TrueDirections")))
+            subprocess.run(["/usr/bin/python3", "-c", SIM_CHILD, work, str(snr), str(int(angle))], check=True)
+            ph = DWIReader(FileNames=[P("sim.nii.gz")], BValuesFile=P("sim.bval"), BVectorsFile=P("sim.bvec"))
+            gvecs = bvecs
+            rimg, dwi, bvals, bvecs = dwi_arrays(ph)
+            assert np.allclose(bvecs[bvals > 0], gvecs[bvals > 0], atol=1e-6), "DWIReader gradients differ"
+            assert tuple(rimg.GetDimensions()) == tuple(dims) and np.allclose(rimg.GetOrigin(), origin), "grid"
         u = rng.normal(size=(args.seeds, 3))
         u /= np.linalg.norm(u, axis=1, keepdims=True)
         seeds = CENTER + u * (args.radius * rng.random(args.seeds) ** (1 / 3))[:, None]
-        tag = "%g deg, SNR %g" % (angle, snr)
+        tag = "%s%g°, SNR %g" % ("DIPY sim. " if source == "dipy" else "", angle, snr)
 
         vp = vtkPoints()
         vp.SetData(numpy_to_vtk(seeds, deep=1))
@@ -183,7 +244,7 @@ for snr in args.snrs:
         spd.SetPoints(vp)
         seedsrc = TrivialProducer()
         seedsrc.GetClientSideObject().SetOutput(spd)
-        mask = PassArrays(Input=ph, PointDataArrays=["FiberCount"], CellDataArrays=[], FieldDataArrays=[])
+        mask = PassArrays(Input=geo, PointDataArrays=["FiberCount"], CellDataArrays=[], FieldDataArrays=[])
         for model_name in ("CSA", "CSD"):
             model = HARDIModel(Input=ph, Model=model_name)
             trk = FiberTracking(Input=model, Seeds=seedsrc, Mask=mask, SeedType="Seeds input", StepSize=STEP,
@@ -216,7 +277,9 @@ for snr in args.snrs:
             print("%-18s %-18s %s" % (r[0], r[1], r[2]), flush=True)
         Delete(mask)
         Delete(seedsrc)
-        Delete(ph)
+        if ph is not geo:
+            Delete(ph)
+        Delete(geo)
 
 print("\n| phantom | tool | fibers (per seed) | traverse & stay | jump | points in dilated mask | mean angle to truth |")
 print("|---|---|---|---|---|---|---|")
