@@ -105,3 +105,7 @@ if(BE_PARAVIEW)
   be_add_test(gui_fiber_hull pvpython 180 ${be_harness}/gui_shot.sh ${be_py}/test_gui_fiber_hull.py ${be_out}/gui_fiber_hull_screen.png)
   set_tests_properties(gui_fiber_hull PROPERTIES ENVIRONMENT "${be_env};BE_GUI_SEARCH=plane")
 endif()
+
+# --- tracking scores against MRtrix3 SD_STREAM and DIPY (45 degrees, SNR 25; skipped without them)
+be_add_pvpython(tracking_scores_peers pvpython 300 check_tracking_scores.py --sources phantom --snrs 25 --angles 45 --seeds 300 --check)
+set_tests_properties(tracking_scores_peers PROPERTIES SKIP_RETURN_CODE 77)

@@ -31,19 +31,28 @@ The "per seed" column is output fibers / seeds (SD_STREAM drops many seeds).
 import argparse
 import os
 import subprocess
+import sys
 import tempfile
 
 import numpy as np
 
 ap = argparse.ArgumentParser()
-ap.add_argument("--plugin", required=True)
+ap.add_argument("--plugin", default=os.environ.get("BE_PLUGIN"))
 ap.add_argument("--tmpdir", default=tempfile.gettempdir())
 ap.add_argument("--angles", type=float, nargs="+", default=[90, 60, 45])
 ap.add_argument("--snrs", type=float, nargs="+", default=[20, 30])
 ap.add_argument("--seeds", type=int, default=500)
 ap.add_argument("--radius", type=float, default=5.0)
 ap.add_argument("--sources", nargs="+", default=["phantom", "dipy"], choices=["phantom", "dipy"])
+ap.add_argument("--check", action="store_true",
+                help="exit 1 unless ours CSD traverses at least as often as SD_STREAM (-1%%), jumps <= 1%% and keeps "
+                     ">= 99%% of its points in the dilated mask; exit 77 without MRtrix3 or DIPY (the ctest)")
 args = ap.parse_args()
+import shutil  # noqa: E402
+if args.check and (not all(shutil.which(t) for t in ("tckgen", "dwi2fod", "dwi2response")) or subprocess.run(
+        ["/usr/bin/python3", "-c", "import dipy, nibabel"], capture_output=True).returncode != 0):
+    print("MRtrix3 or DIPY missing: skipped", flush=True)
+    sys.exit(77)
 
 from paraview.simple import *  # noqa: E402
 from paraview import servermanager as sm  # noqa: E402
@@ -286,3 +295,13 @@ print("|---|---|---|---|---|---|---|")
 for tag, tool, m in rows:
     print("| %s | %s | %d (%.2f) | %.1f%% | %.1f%% | %.1f%% | %.2f° |" % (
         tag, tool, m["n"], m["perseed"], 100 * m["trav"], 100 * m["jump"], 100 * m["inn"], m["angle"]))
+
+if args.check:
+    bad = []
+    for tag in dict.fromkeys(r[0] for r in rows):
+        m = {tool: sc for t, tool, sc in rows if t == tag}
+        o, sd = m["ours CSD"], m["MRtrix SD_STREAM"]
+        if o["trav"] < sd["trav"] - 0.01 or o["jump"] > 0.01 or o["inn"] < 0.99:
+            bad.append("%s: ours CSD %s, SD_STREAM %s" % (tag, o, sd))
+    print("\n".join(bad) if bad else "all checks passed", flush=True)
+    sys.exit(1 if bad else 0)
