@@ -43,7 +43,7 @@ function(be_add_pvpython name label timeout script)
 endfunction()
 
 # --- pvpython: the public API ---------------------------------------------------------------
-foreach(t plugin_proxies io_nibabel writers bad_input sh_dipy tracking colormaps hardi_model)
+foreach(t plugin_proxies io_nibabel writers bad_input sh_dipy tracking tracking_interactive colormaps hardi_model)
   if(EXISTS ${be_py}/test_${t}.py)
     be_add_pvpython(pvpython_${t} pvpython 300 test_${t}.py)
   endif()
@@ -121,3 +121,7 @@ be_add_test(clientserver_demo clientserver 300 ${be_py}/test_demo.sh ${be_out}/d
 be_add_pvpython(example_real_data_dipy render 180 test_real_data.py ${BE_PYTHON} dwi)
 # ... and from DIPY's own SH fit of it (SHImageReader, descoteaux07 basis)
 be_add_pvpython(example_real_data_dipy_sh render 180 test_real_data.py ${BE_PYTHON} sh)
+
+# --- tracking scores against MRtrix3 SD_STREAM and DIPY (45 degrees, SNR 25; skipped without them)
+be_add_pvpython(tracking_scores_peers pvpython 300 check_tracking_scores.py --sources phantom --snrs 25 --angles 45 --seeds 300 --check)
+set_tests_properties(tracking_scores_peers PROPERTIES SKIP_RETURN_CODE 77)
