@@ -1,6 +1,7 @@
 #include "vtkBEFiberHullMapperHelper.h"
 
 #include "vtkBEFiberHullMapper.h"
+#include "vtkBEViewMatrices.h"
 
 #include "vtkActor.h"
 #include "vtkCamera.h"
@@ -270,37 +271,10 @@ void vtkBEFiberHullMapperHelper::SetCameraShaderParameters(
   {
     return;
   }
-  vtkOpenGLCamera* cam = static_cast<vtkOpenGLCamera*>(ren->GetActiveCamera());
-  vtkMatrix4x4* wcdc;
-  vtkMatrix4x4* wcvc;
-  vtkMatrix3x3* norms;
-  vtkMatrix4x4* vcdc;
-  cam->GetKeyMatrices(ren, wcvc, norms, vcdc, wcdc);
-
-  // VTK's key matrices are transposed (GLSL reads them as column-major): products read left
-  // to right from model to view.
+  vtkCamera* cam = ren->GetActiveCamera();
   vtkNew<vtkMatrix4x4> mcvc;
-  if (act->GetIsIdentity())
-  {
-    mcvc->DeepCopy(wcvc);
-  }
-  else
-  {
-    vtkMatrix4x4* mcwc;
-    vtkMatrix3x3* anorms;
-    static_cast<vtkOpenGLActor*>(act)->GetKeyMatrices(mcwc, anorms);
-    vtkMatrix4x4::Multiply4x4(mcwc, wcvc, mcvc);
-  }
   vtkNew<vtkMatrix4x4> vbovc;
-  vtkOpenGLVertexBufferObject* vvbo = this->VBOs->GetVBO("vertexMC");
-  if (vvbo && vvbo->GetCoordShiftAndScaleEnabled())
-  {
-    vtkMatrix4x4::Multiply4x4(this->VBOShiftScale, mcvc, vbovc);
-  }
-  else
-  {
-    vbovc->DeepCopy(mcvc);
-  }
+  vtkBEViewMatrices(ren, act, this->VBOs->GetVBO("vertexMC"), this->VBOShiftScale, mcvc, vbovc);
   prog->SetUniformMatrix("beMCVC", vbovc);
 
   // Marker and plane are given in world coordinates; the shader compares in view coordinates.

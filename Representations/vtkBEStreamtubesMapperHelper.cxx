@@ -1,6 +1,7 @@
 #include "vtkBEStreamtubesMapperHelper.h"
 
 #include "vtkBEStreamtubesMapper.h"
+#include "vtkBEViewMatrices.h"
 
 #include "vtkActor.h"
 #include "vtkCamera.h"
@@ -487,25 +488,11 @@ void vtkBEStreamtubesMapperHelper::SetCameraShaderParameters(
   // VTK 9.2 never sets VCDCMatrix for this mapper, and MCVCMatrix/normalMatrix are declared
   // only in some variants, so the tube shaders get their own matrices. They follow VTK's
   // (transposed) convention: products read left to right from model to display.
-  vtkOpenGLCamera* cam = static_cast<vtkOpenGLCamera*>(ren->GetActiveCamera());
-  vtkMatrix4x4* wcdc;
-  vtkMatrix4x4* wcvc;
-  vtkMatrix3x3* norms;
-  vtkMatrix4x4* vcdc;
-  cam->GetKeyMatrices(ren, wcvc, norms, vcdc, wcdc);
-
-  vtkNew<vtkMatrix4x4> mcvc; // model to view, without the VBO shift/scale
-  if (act->GetIsIdentity())
-  {
-    mcvc->DeepCopy(wcvc);
-  }
-  else
-  {
-    vtkMatrix4x4* mcwc;
-    vtkMatrix3x3* anorms;
-    static_cast<vtkOpenGLActor*>(act)->GetKeyMatrices(mcwc, anorms);
-    vtkMatrix4x4::Multiply4x4(mcwc, wcvc, mcvc);
-  }
+  vtkCamera* cam = ren->GetActiveCamera();
+  vtkNew<vtkMatrix4x4> mcvc;  // model to view, without the VBO shift/scale
+  vtkNew<vtkMatrix4x4> vbovc; // shifted/scaled VBO coordinates to view
+  vtkMatrix4x4* vcdc =
+    vtkBEViewMatrices(ren, act, this->VBOs->GetVBO("vertexMC"), this->VBOShiftScale, mcvc, vbovc);
   vtkNew<vtkMatrix3x3> tangentMatrix;
   for (int i = 0; i < 3; ++i)
   {
@@ -513,17 +500,6 @@ void vtkBEStreamtubesMapperHelper::SetCameraShaderParameters(
     {
       tangentMatrix->SetElement(i, j, mcvc->GetElement(i, j));
     }
-  }
-
-  vtkNew<vtkMatrix4x4> vbovc; // shifted/scaled VBO coordinates to view
-  vtkOpenGLVertexBufferObject* vvbo = this->VBOs->GetVBO("vertexMC");
-  if (vvbo && vvbo->GetCoordShiftAndScaleEnabled())
-  {
-    vtkMatrix4x4::Multiply4x4(this->VBOShiftScale, mcvc, vbovc);
-  }
-  else
-  {
-    vbovc->DeepCopy(mcvc);
   }
 
   if (prog->IsUniformUsed("beVCDC"))
