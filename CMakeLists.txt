@@ -46,6 +46,35 @@ endif()
 if(NOT BE_CORE_ONLY)
   # Only the server-side components: pvserver/pvbatch builds must not need Qt.
   find_package(ParaView REQUIRED COMPONENTS RemotingCore RemotingServerManager RemotingViews)
+  # Optional Qt GUI glue (Plugin/Qt: click-to-place hull marker). ParaView's Qt components
+  # abort the configure when one of the Qt5 modules they need is missing, so look for those
+  # quietly first; without them the plugin builds without GUI code (pvserver/pvbatch/pvpython
+  # never need it).
+  option(BE_USE_QT "Build the Qt GUI glue when ParaView's Qt components and Qt5 are found" ON)
+  set(BE_WITH_QT OFF)
+  if(BE_USE_QT AND PARAVIEW_USE_QT)
+    find_package(Qt5 5.15 QUIET COMPONENTS Core Gui Widgets OpenGL Network Svg Help)
+    # The pq libraries' link interface names third-party targets that only these finds
+    # create (Debian: libxml2-dev, libhdf5-dev, libnetcdf-dev, libboost-dev); a missing one
+    # fails the generate step, so check them too.
+    find_package(VTK QUIET COMPONENTS libxml2 hdf5 netcdf)
+    find_package(Boost QUIET)
+    set(be_qt_missing)
+    foreach(t Qt5::Widgets Qt5::OpenGL Qt5::Svg Qt5::Help LibXml2::LibXml2 hdf5::hdf5 NetCDF::NetCDF Boost::boost)
+      if(NOT TARGET ${t})
+        list(APPEND be_qt_missing ${t})
+      endif()
+    endforeach()
+    if(NOT be_qt_missing)
+      find_package(ParaView QUIET COMPONENTS pqApplicationComponents pqComponents pqCore)
+      if(TARGET ParaView::pqApplicationComponents)
+        set(BE_WITH_QT ON)
+      endif()
+    else()
+      message(STATUS "BundleExplorer: no Qt GUI glue, missing ${be_qt_missing}")
+    endif()
+  endif()
+  message(STATUS "BundleExplorer Qt GUI glue: ${BE_WITH_QT}")
   # ParaView loads plugins as shared libraries.
   set(BUILD_SHARED_LIBS ON)
   include(GNUInstallDirs)

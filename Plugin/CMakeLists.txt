@@ -15,9 +15,27 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${be_colormaps}"
 file(READ "${be_colormaps}" be_colormaps_json)
 configure_file(ColorMaps/vtkBEColorMapsJSON.h.in "${CMAKE_CURRENT_BINARY_DIR}/vtkBEColorMapsJSON.h" @ONLY)
 
+# Qt GUI glue, only where ParaView's Qt components were found (top-level BE_WITH_QT): the
+# "Hull Marker" group of the Fiber Hull representation (panel_widget="BEHullMarker") with
+# click-to-place on the hull. Without it the group falls back to plain number fields.
+set(be_ui_interfaces)
+set(be_ui_sources)
+if(BE_WITH_QT)
+  paraview_plugin_add_property_widget(
+    KIND GROUP_WIDGET
+    TYPE "BEHullMarker"
+    CLASS_NAME pqBEHullMarkerPropertyWidget
+    INTERFACES be_marker_interfaces
+    SOURCES be_marker_sources)
+  list(APPEND be_ui_interfaces ${be_marker_interfaces})
+  list(APPEND be_ui_sources ${be_marker_sources}
+    Qt/pqBEHullMarkerPropertyWidget.cxx Qt/pqBEHullMarkerPropertyWidget.h)
+endif()
+
 paraview_add_plugin(BundleExplorer
   VERSION "${PROJECT_VERSION}"
-  SOURCES ColorMaps/vtkBEColorMaps.cxx
+  SOURCES ColorMaps/vtkBEColorMaps.cxx ${be_ui_sources}
+  UI_INTERFACES ${be_ui_interfaces}
   MODULES BundleExplorer::IO BundleExplorer::Filters BundleExplorer::Representations
   MODULE_FILES "${CMAKE_CURRENT_SOURCE_DIR}/IO/vtk.module" "${CMAKE_CURRENT_SOURCE_DIR}/Filters/vtk.module"
     "${CMAKE_CURRENT_SOURCE_DIR}/../Representations/vtk.module"
@@ -25,3 +43,8 @@ paraview_add_plugin(BundleExplorer
 target_include_directories(BundleExplorer PRIVATE "${CMAKE_CURRENT_BINARY_DIR}")
 target_link_libraries(BundleExplorer PRIVATE ParaView::RemotingViews ParaView::RemotingServerManager
   ParaView::RemotingCore VTK::ParallelCore VTK::jsoncpp)
+if(BE_WITH_QT)
+  target_include_directories(BundleExplorer PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/Qt")
+  target_link_libraries(BundleExplorer PRIVATE ParaView::pqApplicationComponents
+    ParaView::pqComponents ParaView::pqCore)
+endif()

@@ -234,9 +234,10 @@
           </RequiredProperties>
         </BoundsDomain>
         <Documentation>
-          Centre of the Marker cutaway in world coordinates, a point on the hull (in the GUI:
-          drag the handle or press P over the hull to place it on the surface). Defaults to
-          the centre of the data when shown.
+          Centre of the Marker cutaway in world coordinates, a point on the hull. In the GUI:
+          turn on "Place Marker by Clicking on the Hull" and left-click the hull (the marker
+          snaps to the surface point under the cursor and the Marker cutaway turns on), drag
+          the handle, or press P over the hull. Defaults to the centre of the data when shown.
         </Documentation>
       </DoubleVectorProperty>
 
@@ -459,7 +460,7 @@
                                        property="Representation" value="Fiber Hull" />
             </Hints>
           </PropertyGroup>
-          <PropertyGroup label="Hull Marker" panel_widget="InteractiveHandle">
+          <PropertyGroup label="Hull Marker" panel_widget="BEHullMarker">
             <Property function="WorldPosition" name="MarkerPosition" />
             <Hints>
               <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"

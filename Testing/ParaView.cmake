@@ -104,6 +104,12 @@ if(BE_PARAVIEW)
   # the Qt client with the Fiber Hull panel; the whole screen is saved for review
   be_add_test(gui_fiber_hull pvpython 180 ${be_harness}/gui_shot.sh ${be_py}/test_gui_fiber_hull.py ${be_out}/gui_fiber_hull_screen.png)
   set_tests_properties(gui_fiber_hull PROPERTIES ENVIRONMENT "${be_env};BE_GUI_SEARCH=plane")
+  if(BE_WITH_QT)
+    # the plugin's Qt glue: arm "Place Marker by Clicking on the Hull", click the hull (XTest;
+    # the Qt widgets are reached through PyQt5), the marker lands on the surface under the cursor
+    be_add_test(gui_hull_marker_click render 120 ${be_harness}/gui_shot.sh
+      ${be_py}/test_gui_hull_marker_click.py ${be_out}/gui_hull_marker_click_screen.png)
+  endif()
 endif()
 
 # --- the demo and the figure examples (issue 8) ---------------------------------------------

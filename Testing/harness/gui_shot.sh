@@ -29,7 +29,7 @@ sleep 3
 shot=$?
 kill "$pid" 2>/dev/null; sleep 1; kill -9 "$pid" 2>/dev/null
 rm -rf "$cfg"
-grep -E "FAIL:|check\(s\) failed|all checks passed|Traceback" "$log"
+grep -E "FAIL:|check\(s\) failed|all checks passed|Traceback|^report: " "$log"
 if [ $shot -eq 0 ] && grep -q "all checks passed" "$log" && ! grep -q "FAIL:" "$log" &&
    /usr/bin/python3 -c "
 import sys
