@@ -92,6 +92,14 @@ if(BE_PARAVIEW)
   be_add_test(gui_streamtubes render 300 ${be_harness}/gui.sh ${be_py}/test_gui_streamtubes.py)
 endif()
 
+# --- FiberTracking seed sphere in the Qt client (issue 4, "Interactive"): drag it (XTest),
+# the tracking re-runs from the new centre, the HARDI model does not
+if(BE_PARAVIEW)
+  be_add_test(gui_seed_sphere render 120 ${be_harness}/gui_shot.sh
+    ${be_py}/test_gui_seed_sphere.py ${be_out}/gui_seed_sphere_screen.png)
+  set_tests_properties(gui_seed_sphere PROPERTIES ENVIRONMENT "${be_env};BE_GUI_NOCLICK=1")
+endif()
+
 # --- Fiber Hull representation (issue 7): one script, every way of running ParaView ----------
 be_add_pvpython(pvpython_fiber_hull_properties pvpython 120 test_fiber_hull_properties.py)
 be_add_pvpython(render_fiber_hull render 180 test_fiber_hull.py builtin)
@@ -109,6 +117,7 @@ if(BE_PARAVIEW)
     # the Qt widgets are reached through PyQt5), the marker lands on the surface under the cursor
     be_add_test(gui_hull_marker_click render 120 ${be_harness}/gui_shot.sh
       ${be_py}/test_gui_hull_marker_click.py ${be_out}/gui_hull_marker_click_screen.png)
+    set_tests_properties(gui_hull_marker_click PROPERTIES ENVIRONMENT "${be_env};BE_GUI_NOCLICK=1")
   endif()
 endif()
 

@@ -53,6 +53,10 @@ def finish():
         _release_views()
     if _failures:
         print("%d check(s) failed" % len(_failures), flush=True)
+        if os.environ.get("BE_GUI"):
+            # sys.exit in the Qt client lost the script's buffered output (the FAIL lines);
+            # gui.sh / gui_shot.sh read the verdict from that output anyway
+            return
         sys.exit(1)
     # Returning (not sys.exit) lets pvbatch under MPI reach MPI_Finalize on every rank.
     print("all checks passed", flush=True)

@@ -127,3 +127,10 @@ def action(object_name):
         if found is not None:
             return found
     return None
+
+
+def save(img, path):
+    """Saves an (rows, cols, 3) array (row 0 at the top) as a PNG."""
+    a = np.ascontiguousarray(np.clip(img, 0, 255).astype(np.uint8))
+    h, w = a.shape[:2]
+    QtGui.QImage(a.data, w, h, 3 * w, QtGui.QImage.Format_RGB888).copy().save(path)

@@ -164,9 +164,7 @@ if button:
         if redo is not None and redo.isEnabled():
             redo.trigger()
             guitest.spin(0.5)
-    imgpath = os.path.join(betest.OUTPUT, "gui_hull_marker_click_view.png")
-    from PyQt5 import QtGui
-    QtGui.QImage(after.data, W, H, 3 * W, QtGui.QImage.Format_RGB888).save(imgpath)
+    guitest.save(after, os.path.join(betest.OUTPUT, "gui_hull_marker_click_view.png"))
 for obj, tag in observed:
     obj.RemoveObserver(tag)
 del observed

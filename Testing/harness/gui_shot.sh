@@ -3,6 +3,7 @@
 # printed its verdict and the GUI had time to paint its panels, saves the whole X screen as
 # OUT.png (xshot.py), then stops that paraview by its PID.
 # Usage: gui_shot.sh SCRIPT OUT.png   (DISPLAY must be set)
+# Lines the script prints starting with "report: " are shown with the verdict.
 set -uo pipefail
 script="$1"; out="$2"
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -22,9 +23,13 @@ for _ in $(seq 240); do
   sleep 0.5
 done
 sleep 4 # the event loop paints the panels after the script returns
-# close the welcome dialog (its Close button), open the Display tab, search its properties
-/usr/bin/python3 "$here/xclick.py" 892 576 126 370 133 423 --type "${BE_GUI_SEARCH:-}"
-sleep 3
+# close the welcome dialog (its Close button), open the Display tab, search its properties;
+# BE_GUI_NOCLICK=1 keeps the screen as the script left it (the tests that drive the GUI
+# themselves)
+if [ -z "${BE_GUI_NOCLICK:-}" ]; then
+  /usr/bin/python3 "$here/xclick.py" 892 576 126 370 133 423 --type "${BE_GUI_SEARCH:-}"
+  sleep 3
+fi
 /usr/bin/python3 "$here/xshot.py" "$out"
 shot=$?
 kill "$pid" 2>/dev/null; sleep 1; kill -9 "$pid" 2>/dev/null
