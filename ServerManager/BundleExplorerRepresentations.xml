@@ -235,7 +235,7 @@
         </BoundsDomain>
         <Documentation>
           Centre of the Marker cutaway in world coordinates, a point on the hull. In the GUI:
-          turn on "Place Marker by Clicking on the Hull" and left-click the hull (the marker
+          turn on "Click to Place on Hull" and left-click the hull (the marker
           snaps to the surface point under the cursor and the Marker cutaway turns on), drag
           the handle, or press P over the hull. Defaults to the centre of the data when shown.
         </Documentation>

@@ -118,6 +118,11 @@ if(BE_PARAVIEW)
     be_add_test(gui_hull_marker_click render 120 ${be_harness}/gui_shot.sh
       ${be_py}/test_gui_hull_marker_click.py ${be_out}/gui_hull_marker_click_screen.png)
     set_tests_properties(gui_hull_marker_click PROPERTIES ENVIRONMENT "${be_env};BE_GUI_NOCLICK=1")
+    # ... with the client connected to a pvserver (server-side rendering, the pick on the server)
+    be_add_test(gui_hull_marker_click_clientserver clientserver 150 ${be_harness}/gui_shot.sh
+      ${be_py}/test_gui_hull_marker_click.py ${be_out}/gui_hull_marker_click_clientserver_screen.png)
+    set_tests_properties(gui_hull_marker_click_clientserver PROPERTIES
+      ENVIRONMENT "${be_env};BE_GUI_NOCLICK=1;BE_GUI_SERVER=1")
   endif()
 endif()
 

@@ -37,7 +37,7 @@ pqBEHullMarkerPropertyWidget::pqBEHullMarkerPropertyWidget(
   vtkSMProxy* smproxy, vtkSMPropertyGroup* smgroup, QWidget* parentObject)
   : Superclass(smproxy, smgroup, parentObject)
 {
-  this->PlaceButton = new QPushButton(tr("Place Marker by Clicking on the Hull"), this);
+  this->PlaceButton = new QPushButton(tr("Click to Place on Hull"), this);
   this->PlaceButton->setObjectName("BEPlaceMarkerByClick");
   this->PlaceButton->setCheckable(true);
   this->PlaceButton->setToolTip(tr("While on, a left click on the hull in the render view "

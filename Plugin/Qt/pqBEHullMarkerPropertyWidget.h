@@ -2,7 +2,7 @@
 /**
  * @class pqBEHullMarkerPropertyWidget
  * @brief The "Hull Marker" group of the Fiber Hull representation: ParaView's handle widget
- * plus a "Place Marker by Clicking on the Hull" toggle.
+ * plus a "Click to Place on Hull" toggle.
  *
  * While the toggle is on, a plain left click on the render view (press and release within
  * a few pixels, no modifier key, so rotating the camera still works) picks the hull surface

@@ -1,12 +1,14 @@
 """GUI (issue 7, Marker cutaway): in the Qt client the user places the hull marker with a plain
 left click on the hull. The hull of the phantom's bundle 0 is shown as "Fiber Hull" with no
-cutaway; the test clicks (XTest) the "Place Marker by Clicking on the Hull" button of the
+cutaway; the test clicks (XTest) the "Click to Place on Hull" button of the
 Hull Marker group, then clicks a render-view pixel on the hull, away from its outline.
 Checks: MarkerPosition moved onto the hull surface (distance to the mesh < half a voxel) at
 the point under the cursor (the ray through that pixel, cast here against the fetched
 mesh), CutawayMode switched from None to Marker, the cut opened there (the fibers' red
 appears around the click, the hull's color stays away from it), no filter re-executed, and
-Edit > Undo puts marker and mode back in one step. gui_shot.sh then saves the screen."""
+Edit > Undo puts marker and mode back in one step. gui_shot.sh then saves the screen.
+With BE_GUI_SERVER=1 the client first connects to a pvserver it starts (server-side
+rendering; the filter-execution count is skipped there: the filters run on the server)."""
 import os
 
 import numpy as np
@@ -19,7 +21,36 @@ from vtkmodules.vtkCommonCore import mutable, vtkPoints
 from vtkmodules.vtkCommonDataModel import vtkCellLocator
 from vtkmodules.vtkFiltersGeneral import vtkOBBTree
 
-betest.load_plugin(globals())
+# BE_GUI_SERVER=1: the same in a client-server session, the client connected to a pvserver
+# this script starts (server-side rendering): the pick then runs on the server
+remote = bool(os.environ.get("BE_GUI_SERVER"))
+server = None
+if remote:
+    import socket
+    import subprocess
+    import time
+    sock = socket.socket()
+    sock.bind(("127.0.0.1", 0))
+    port = sock.getsockname()[1]
+    sock.close()
+    slog = open(os.path.join(betest.OUTPUT, "gui_hull_marker_click_pvserver.log"), "w+")
+    # bounded by timeout: it also ends when gui_shot.sh stops this client after the screenshot
+    server = subprocess.Popen(["timeout", "150", "pvserver", "--server-port=%d" % port,
+                               "--force-offscreen-rendering"],
+                              stdout=slog, stderr=subprocess.STDOUT)
+    for _ in range(300):
+        slog.seek(0)
+        if "Accepting connection" in slog.read() or server.poll() is not None:
+            break
+        time.sleep(0.2)
+    Connect("127.0.0.1", port)
+    betest.load_plugin(globals(), remote=True)
+    GetSettingsProxy("RenderViewSettings").RemoteRenderThreshold = 0
+    betest.check(servermanager.ActiveConnection is not None and servermanager.ActiveConnection.IsRemote(),
+                 "the GUI is not connected to the pvserver")
+    print("report: client-server session, pvserver on port %d" % port, flush=True)
+else:
+    betest.load_plugin(globals())
 HULL = [0.55, 0.65, 0.85]
 ph = HARDIPhantom(NumberOfFibers=60)
 b0 = Threshold(Input=OutputPort(ph, 1), Scalars=["CELLS", "Bundle"], LowerThreshold=0, UpperThreshold=0)
@@ -116,11 +147,13 @@ expected = np.array(hits.GetPoint(0)) if hits.GetNumberOfPoints() else np.zeros(
 
 old_marker = list(hd.MarkerPosition)
 runs = []
-observed = [(p.GetClientSideObject(), p.GetClientSideObject().AddObserver("EndEvent", lambda *a: runs.append(1)))
-            for p in (ph, b0, hull)]
+# (the filters' own VTK objects live in this process only in a builtin session)
+observed = [] if remote else [
+    (p.GetClientSideObject(), p.GetClientSideObject().AddObserver("EndEvent", lambda *a: runs.append(1)))
+    for p in (ph, b0, hull)]
 
 button = guitest.widgets("QPushButton", "BEPlaceMarkerByClick")
-betest.check(len(button) == 1, "no 'Place Marker by Clicking on the Hull' button in the GUI")
+betest.check(len(button) == 1, "no 'Click to Place on Hull' button in the GUI")
 if button:
     button = button[0]
     betest.check(guitest.bring_into_view(button), "the place-marker button cannot be brought on screen")

@@ -10,7 +10,7 @@ tracking re-ran and its output is exactly that of a FiberTracking set to the new
 (same fibers, point by point; the old seeds gave other fibers), every fiber passes through the new
 sphere (a necessary condition only: fibers along the bundle pass it anyway), >= 1,000 fibers;
 HARDIModel did not re-execute. Prints the time from the SeedCenter change to the end of the
-tracking run and to the next finished render (no limit asserted: the CI machine is shared)."""
+tracking run (asserted under a second, the issue's figure) and to the next finished render."""
 import os
 import time
 
@@ -151,6 +151,8 @@ if sphere_widgets:
         t2 = min([t for t in stamps["rendered"] if t >= t1] or [float("nan")])
         print("report: GUI re-tracking: %d SeedCenter change(s); last change -> tracking done %.3f s, "
               "-> view rendered %.3f s" % (len(stamps["prop"]), t1 - t0, t2 - t0), flush=True)
+        # issue 4: "re-tracks 1,000 fibers in under a second" (measured 0.10-0.18 s here)
+        betest.check(t1 - t0 < 1.0, "re-tracking after the drag took %.3f s" % (t1 - t0))
     else:
         betest.fail("no SeedCenter change or no tracking run was seen (%s)" % {k: len(v) for k, v in stamps.items()})
     guitest.spin(1.0)
