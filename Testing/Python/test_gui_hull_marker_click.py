@@ -6,7 +6,8 @@ Checks: MarkerPosition moved onto the hull surface (distance to the mesh < half 
 the point under the cursor (the ray through that pixel, cast here against the fetched
 mesh), CutawayMode switched from None to Marker, the cut opened there (the fibers' red
 appears around the click, the hull's color stays away from it), no filter re-executed, and
-Edit > Undo puts marker and mode back in one step. gui_shot.sh then saves the screen.
+Edit > Undo puts marker and mode back in one step; a click before arming and a drag while
+armed (the camera rotates) leave the marker alone. gui_shot.sh then saves the screen.
 With BE_GUI_SERVER=1 the client first connects to a pvserver it starts (server-side
 rendering; the filter-execution count is skipped there: the filters run on the server)."""
 import os
@@ -157,9 +158,14 @@ betest.check(len(button) == 1, "no 'Click to Place on Hull' button in the GUI")
 if button:
     button = button[0]
     betest.check(guitest.bring_into_view(button), "the place-marker button cannot be brought on screen")
+    sx, sy = guitest.screen_pos(rw, col, row)
+    # not armed: a click on the hull is an ordinary click
+    guitest.xinput(sx, sy)
+    guitest.spin(1.0)
+    betest.check(list(hd.MarkerPosition) == old_marker and hd.CutawayMode == "None",
+                 "a click moved the marker before the toggle was on")
     guitest.click_widget(button)
     betest.check(button.isChecked(), "clicking the place-marker button did not arm it")
-    sx, sy = guitest.screen_pos(rw, col, row)
     print("report: clicking the hull at view pixel (%d, %d), screen (%d, %d)" % (col, row, sx, sy), flush=True)
     guitest.xinput(sx, sy)
     moved = guitest.wait_for(lambda: list(hd.MarkerPosition) != old_marker, 10.0)
@@ -197,6 +203,19 @@ if button:
         if redo is not None and redo.isEnabled():
             redo.trigger()
             guitest.spin(0.5)
+    # armed, a drag on the hull (away from the marker's handle, which a drag would move)
+    # still rotates the camera and leaves the marker alone
+    ry, rx = np.nonzero(ring & hullish(after))
+    placed, cam = list(hd.MarkerPosition), list(view.GetActiveCamera().GetPosition())
+    if len(rx):
+        dx, dy = guitest.screen_pos(rw, rx[len(rx) // 2], ry[len(ry) // 2])
+        guitest.xinput("--drag", dx, dy, dx + 40, dy + 10, 10)
+        guitest.spin(1.0)
+    moved_cam = float(np.linalg.norm(np.subtract(view.GetActiveCamera().GetPosition(), cam)))
+    print("report: drag on the hull while armed: camera moved %.2f mm, marker moved %.4f mm" % (
+        moved_cam, np.linalg.norm(np.subtract(hd.MarkerPosition, placed))), flush=True)
+    betest.check(list(hd.MarkerPosition) == placed, "a drag while armed moved the marker")
+    betest.check(moved_cam > 1.0, "a drag while armed did not rotate the camera")
     guitest.save(after, os.path.join(betest.OUTPUT, "gui_hull_marker_click_view.png"))
 for obj, tag in observed:
     obj.RemoveObserver(tag)
