@@ -151,7 +151,7 @@ if sphere_widgets:
         t2 = min([t for t in stamps["rendered"] if t >= t1] or [float("nan")])
         print("report: GUI re-tracking: %d SeedCenter change(s); last change -> tracking done %.3f s, "
               "-> view rendered %.3f s" % (len(stamps["prop"]), t1 - t0, t2 - t0), flush=True)
-        # issue 4: "re-tracks 1,000 fibers in under a second" (measured 0.10-0.18 s here)
+        # issue 4: "re-tracks 1,000 fibers in under a second" (measured 0.10-0.24 s here)
         betest.check(t1 - t0 < 1.0, "re-tracking after the drag took %.3f s" % (t1 - t0))
     else:
         betest.fail("no SeedCenter change or no tracking run was seen (%s)" % {k: len(v) for k, v in stamps.items()})
