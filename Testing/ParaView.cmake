@@ -125,3 +125,8 @@ be_add_pvpython(example_real_data_dipy_sh render 180 test_real_data.py ${BE_PYTH
 # --- tracking scores against MRtrix3 SD_STREAM and DIPY (45 degrees, SNR 25; skipped without them)
 be_add_pvpython(tracking_scores_peers pvpython 300 check_tracking_scores.py --sources phantom --snrs 25 --angles 45 --seeds 300 --check)
 set_tests_properties(tracking_scores_peers PROPERTIES SKIP_RETURN_CODE 77)
+
+# --- every benchmark through the one runner (issue 8), tiny sizes: the runner and each
+# benchmark's --json still work and the table has every row with numbers (not measurements)
+be_add_test(bench_all_quick pvpython 180 ${BE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/Benchmarks/run_all.py --quick
+  --build ${PROJECT_BINARY_DIR} --out ${be_out}/bench_quick --tmpdir ${be_out}/bench_quick/data)

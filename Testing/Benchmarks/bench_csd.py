@@ -80,6 +80,7 @@ def main():
     ap.add_argument("--dims", type=int, nargs=3, default=[96, 96, 60])
     ap.add_argument("--directions", type=int, default=64)
     ap.add_argument("--dipy-voxels", type=int, default=4000)
+    ap.add_argument("--json", default="", help="also write the measured row to this file (see bejson.py)")
     args = ap.parse_args()
     d = os.path.join(args.tmpdir, f"bench_csd_{os.getpid()}")
     cmd = [args.bench_hardi, "--model", "csd", "--dims", *map(str, args.dims), "--directions", str(args.directions),
@@ -124,6 +125,22 @@ def main():
         print(f"load average: {open('/proc/loadavg').read().split()[:3]}")
     except OSError:
         pass
+    if args.json:
+        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+        import bejson
+        dims = "x".join(map(str, args.dims))
+        bejson.write(args.json, "bench_csd", [bejson.row(
+            f"CSD fit + peaks, {dims}, {args.directions} dirs",
+            bejson.side("be::HARDIModel CSD", seconds=t_ours, cpu_seconds=c_ours,
+                        detail=f"{args.threads} threads, best of {args.runs}"),
+            [bejson.side(f"MRtrix dwi2fod csd -nthreads {args.threads} (no peaks)", seconds=t_mr, cpu_seconds=c_mr,
+                         detail=f"best of {args.runs}; sh2peaks {t_pk:.2f} s more"),
+             bejson.side("DIPY CSD + peaks_from_model", seconds=t_dp, cpu_seconds=c_dp,
+                         detail=f"scaled from {dp['voxels']} voxels")],
+            # issue 7: at least as fast as MRtrix dwi2fod, >= 5x faster than DIPY
+            [bejson.ratio("vs MRtrix", t_mr / t_ours, "x faster", ">=", 1),
+             bejson.ratio("CPU vs MRtrix", c_mr / c_ours, "x"),
+             bejson.ratio("vs DIPY", t_dp / t_ours, "x faster", ">=", 5)])])
     for f in os.listdir(d):
         p = os.path.join(d, f)
         if os.path.isfile(p):

@@ -24,6 +24,7 @@ ap.add_argument("--plugin", required=True)
 ap.add_argument("--fibers", type=int, default=400)
 ap.add_argument("--size", type=int, nargs=2, default=[1024, 1024])
 ap.add_argument("--rounds", type=int, default=15)
+ap.add_argument("--json", default="", help="also write the measured row to this file (see bejson.py)")
 args = ap.parse_args()
 LoadPlugin(args.plugin, remote=False, ns=globals())
 
@@ -105,6 +106,25 @@ print("%-32s %10s %8s" % ("configuration", "median ms", "ratio"))
 for name, _ in configs:
     m = statistics.median(times[name])
     print("%-32s %10.1f %8.2f" % (name, 1000 * m, m / base), flush=True)
+if args.json:
+    import os
+    import sys
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import bejson
+    # issue 7: with cutaways on, frame time <= 1.3x plain Surface (the other configurations have
+    # no target; translucent Surface is there for scale)
+    ratios = []
+    for name, cfg in configs[1:]:
+        cut = cfg.get("CutawayMode", "None") != "None"
+        ratios.append(bejson.ratio(name, statistics.median(times[name]) / base, "x",
+                                   "<=" if cut else None, 1.3 if cut else None))
+    hull_ms = [statistics.median(times[n]) for n, c in configs if c["rep"] == "Fiber Hull"]
+    bejson.write(args.json, "bench_fiber_hull", [bejson.row(
+        "Fiber Hull representation vs Surface, %dx%d" % tuple(args.size),
+        bejson.side("Fiber Hull (%d configurations)" % len(hull_ms), seconds=min(hull_ms),
+                    detail="fastest %.1f ms, slowest %.1f ms per frame" % (1e3 * min(hull_ms), 1e3 * max(hull_ms))),
+        [bejson.side("Surface", seconds=base)], ratios,
+        "frame-time ratios to Surface, medians of %d rounds" % args.rounds)])
 for v in list(GetViews()):
     Delete(v)
 for p in list(GetSources().values()):

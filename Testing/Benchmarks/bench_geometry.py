@@ -243,6 +243,7 @@ def main():
     ap.add_argument("--baselines", default="hull-splat,hull-interpolator")
     ap.add_argument("--workdir", default=tempfile.gettempdir())
     ap.add_argument("--keep", action="store_true", help="keep the generated files")
+    ap.add_argument("--json", default="", help="also write the measured rows to this file (see bejson.py)")
     # worker mode
     ap.add_argument("--worker", default="")
     ap.add_argument("--fibers-file", default="")
@@ -256,6 +257,9 @@ def main():
         sys.exit("--plugin (or BE_PLUGIN) must name BundleExplorer.so")
     ok = True
     files = []
+    json_rows = []
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import bejson
     cases = args.cases.split(",")
     if "hull" in cases:
         f = os.path.join(args.workdir, "bench_hull_%d_%d.vtp" % (args.fibers, args.points))
@@ -274,6 +278,20 @@ def main():
                 "  (image %s)" % "x".join(map(str, r["image_dims"])) if "image_dims" in r else ""))
         print("  %-28s %s" % ("Fiber Hull <= 2 s", "yes" if be["seconds"] <= 2.0 else "NO"))
         ok = ok and be["seconds"] <= 2.0
+        # issue 5: <= 2 s, >= 5x faster with <= 1/5 the peak memory of the route without the plugin
+        hull_ratios = [bejson.ratio("Fiber Hull time", be["seconds"], "s", "<=", 2.0)]
+        for r, label in rows[1:]:
+            hull_ratios += [bejson.ratio("vs %s" % label.split("+")[0], r["seconds"] / be["seconds"], "x faster", ">=", 5),
+                            bejson.ratio("peak memory / %s" % label.split("+")[0],
+                                         max(be["peak_mb"], 1e-3) / max(r["peak_mb"], 1e-3), "x", "<=", 0.2)]
+        json_rows.append(bejson.row(
+            "Fiber Hull, %dk fibers x %d points, %g mm" % (args.fibers // 1000, args.points, args.voxel)
+            if args.fibers >= 1000 else "Fiber Hull, %d fibers x %d points, %g mm" % (args.fibers, args.points, args.voxel),
+            bejson.side("Fiber Hull", seconds=be["seconds"], cpu_seconds=be["cpu_seconds"], peak_mb=be["peak_mb"],
+                        detail="%d triangles" % be["triangles"]),
+            [bejson.side(label, seconds=r["seconds"], cpu_seconds=r["cpu_seconds"], peak_mb=r["peak_mb"],
+                         detail="%d triangles" % r["triangles"]) for r, label in rows[1:]],
+            hull_ratios, "peak memory: VmHWM growth during the pipeline"))
         for r, label in rows[1:]:
             speed, cpu = r["seconds"] / be["seconds"], r["cpu_seconds"] / be["cpu_seconds"]
             mem = r["peak_mb"] / max(be["peak_mb"], 1e-3)
@@ -302,11 +320,23 @@ def main():
                            (err <= 0.05, "agrees within 0.05 mm")):
             print("  %-28s %s" % (what, "yes" if cond else "NO"))
             ok = ok and cond
+        # issue 5: <= 1 s for 1M points, >= 20x faster than vtkImplicitPolyDataDistance
+        json_rows.append(bejson.row(
+            "Fiber Distance, %s points, %dk triangles" % (
+                "%gM" % (be["points"] / 1e6) if be["points"] >= 100000 else "%d" % be["points"], be["triangles"] // 1000)
+            if be["triangles"] >= 1000 else "Fiber Distance, %d points, %d triangles" % (be["points"], be["triangles"]),
+            bejson.side("Fiber Distance", seconds=be["seconds"], cpu_seconds=be["cpu_seconds"]),
+            [bejson.side("vtkImplicitPolyDataDistance", seconds=vt["seconds"], cpu_seconds=vt["cpu_seconds"],
+                         detail="scaled from %d points" % vt["subset"])],
+            [bejson.ratio("Fiber Distance time", be["seconds"], "s", "<=", 1.0),
+             bejson.ratio("vs vtkImplicitPolyDataDistance", speed, "x faster", ">=", 20),
+             bejson.ratio("max |difference|", err, "mm", "<=", 0.05)]))
     if not args.keep:
         for f in files:
             if os.path.exists(f):
                 os.remove(f)
     print("all targets met" if ok else "some targets missed", flush=True)
+    bejson.write(args.json, "bench_geometry", json_rows)
     return 0 if ok else 1
 
 

@@ -74,6 +74,7 @@ def main():
     ap.add_argument("--dipy-voxels", type=int, default=0, help="time DIPY on this many voxels (0: all)")
     ap.add_argument("--dipy-sphere", choices=["same", "default"], default="same")
     ap.add_argument("--keep", action="store_true", help="keep the generated data")
+    ap.add_argument("--json", default="", help="also write the measured row to this file (see bejson.py)")
     args = ap.parse_args()
 
     data_dir = os.path.join(args.tmpdir, f"bench_hardi_{os.getpid()}")
@@ -101,6 +102,21 @@ def main():
         print(f"load average: {open('/proc/loadavg').read().split()[:3]}")
     except OSError:
         pass
+    if args.json:
+        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+        import bejson
+        c_ours = float(ours["cpu_seconds"])
+        dims = "x".join(map(str, args.dims))
+        bejson.write(args.json, "bench_hardi", [bejson.row(
+            f"CSA fit + peaks + ISMI, {dims}, {args.directions} dirs",
+            bejson.side("be::HARDIModel", seconds=t_ours, cpu_seconds=c_ours,
+                        detail=f"{args.threads} threads, best of {args.runs}"),
+            [bejson.side("DIPY CsaOdfModel + peaks_from_model", seconds=t_dipy, cpu_seconds=c_dipy,
+                         detail=f"{args.threads} processes" + (", scaled from %s voxels" % dipy["voxels"] if scaled else ""))],
+            # issue 2: >= 5x faster than DIPY
+            [bejson.ratio("vs DIPY", t_dipy / t_ours, "x faster", ">=", 5),
+             bejson.ratio("CPU vs DIPY", c_dipy / c_ours, "x")],
+            f"GFA max |diff| vs DIPY {dipy['gfa_max_diff']}")])
     if not args.keep:
         for f in os.listdir(data_dir):
             os.remove(os.path.join(data_dir, f))

@@ -37,7 +37,8 @@ import subprocess
 import sys
 import time
 
-CASES = {"50k": (50000, 100), "1M": (10000, 101)}
+CASES = {"50k": (50000, 100), "1M": (10000, 101),
+         "tiny": (300, 21)}  # tiny: only for run_all.py --quick (a check that it runs, not a figure)
 ROUTES = ["streamtubes", "linestubes", "tubefilter"]
 RADIUS = 0.3
 
@@ -277,6 +278,7 @@ def main():
     ap.add_argument("--budget", type=float, default=90.0, help="seconds of timed rounds per case")
     ap.add_argument("--seed", type=int, default=7)
     ap.add_argument("--pvpython", default="pvpython")
+    ap.add_argument("--json", default="", help="also write the measured rows to this file (see bejson.py)")
     ap.add_argument("--worker", choices=["time", "memory"], help=argparse.SUPPRESS)
     ap.add_argument("--case", help=argparse.SUPPRESS)
     ap.add_argument("--route", help=argparse.SUPPRESS)
@@ -293,6 +295,9 @@ def main():
     print("%dx%d, tube radius %.2f mm; each case: frame times interleaved in one process, then "
           "each route's memory in its own process" % (args.size, args.size, args.radius), flush=True)
     ok = True
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import bejson
+    json_rows = []
     for case in args.cases.split(","):
         routes = args.routes.split(",")
         if "tubefilter" in routes:
@@ -319,6 +324,31 @@ def main():
                   % (r, 1e3 * t["median_s"], t["frames"], 1e3 * t["min_s"], 1e3 * t["max_s"],
                      1e3 * t["first_s"], mem["rss_mb"], mem["buffers_mb"]))
         st = timing["routes"].get("streamtubes")
+        labels = {"streamtubes": "Streamtubes", "linestubes": "Render Lines As Tubes",
+                  "tubefilter": "Tube filter (12 sides)"}
+        sides = {r: bejson.side(labels[r], seconds=timing["routes"][r]["median_s"], peak_mb=memory[r]["rss_mb"],
+                                buffers_mb=memory[r]["buffers_mb"],
+                                detail="median of %d frames" % timing["routes"][r]["frames"]) for r in routes}
+        json_ratios = []
+        if st and "tubefilter" in routes:
+            # issue 6: frame time <= 0.5x the Tube filter, <= 1.5x Lines As Tubes; memory <= 0.2x Tube
+            tf = timing["routes"]["tubefilter"]
+            json_ratios += [
+                bejson.ratio("frame / Tube", st["median_s"] / tf["median_s"], "x", "<=", 0.5),
+                bejson.ratio("RSS / Tube", memory["streamtubes"]["rss_mb"] / memory["tubefilter"]["rss_mb"], "x", "<=", 0.2),
+                bejson.ratio("buffers / Tube", memory["streamtubes"]["buffers_mb"] / memory["tubefilter"]["buffers_mb"],
+                             "x", "<=", 0.2)]
+        if st and "linestubes" in routes:
+            json_ratios.append(bejson.ratio("frame / Lines As Tubes",
+                                            st["median_s"] / timing["routes"]["linestubes"]["median_s"], "x", "<=", 1.5))
+        if st:
+            json_rows.append(bejson.row(
+                "Streamtubes, %s segments (%s x %d points), %d²" % (
+                    "%.3gM" % (timing["segments"] / 1e6) if timing["segments"] >= 100000 else timing["segments"],
+                    "%dk" % (timing["fibers"] // 1000) if timing["fibers"] >= 1000 else timing["fibers"],
+                    timing["points"], args.size),
+                sides["streamtubes"], [sides[r] for r in routes if r != "streamtubes"], json_ratios,
+                "s/frame; memory: RSS growth" + ("" if "tubefilter" in routes else "; Tube filter route skipped (memory)")))
         if not st or not ({"tubefilter", "linestubes"} & set(routes)):
             ok = False  # nothing to compare against: no target can be claimed
             continue
@@ -336,6 +366,7 @@ def main():
             print("  frame time  streamtubes / lines as tubes   %.3f  (target <= 1.5: %s)" % (rl, rl <= 1.5))
             ok = ok and rl <= 1.5
     print("all targets met" if ok else "SOME TARGETS MISSED (or not measured)")
+    bejson.write(args.json, "bench_streamtubes", json_rows)
 
 
 if __name__ == "__main__":

@@ -46,6 +46,7 @@ ap.add_argument("--center", type=float, nargs=3, default=[-30.0, 0.0, 0.0])
 ap.add_argument("--radius", type=float, default=6.0)
 ap.add_argument("--threads", type=int, default=2)
 ap.add_argument("--runs", type=int, default=5)
+ap.add_argument("--json", default="", help="also write the measured row to this file (see bejson.py)")
 args = ap.parse_args()
 
 from paraview.simple import *  # noqa: E402
@@ -202,12 +203,16 @@ nd = args.dipy_seeds or n
 dipy = run_dipy(nd, args.runs)
 
 
+medians = {}
+
+
 def summary(name, rows, nseeds):
     s = statistics.median(r[0] for r in rows)
     f = statistics.median(r[1] for r in rows)
     p = statistics.median(r[2] for r in rows)
     print("%-44s %8.3f s  %7d fibers  %6.1f pts/fiber  %9.0f fibers/s  %9.0f seeds/s" % (
         name, s, f, p / max(f, 1), f / s, nseeds / s))
+    medians[name] = (s, f, nseeds)
     return f / s, nseeds / s
 
 
@@ -221,3 +226,24 @@ print("fibers/s ratio ours/MRtrix %.2f, ours/DIPY %.1f; seeds/s ratio ours/MRtri
     fo / fm, fo / fd, so / smr, so / sd))
 print("runs (s): ours %s; MRtrix %s; DIPY %s" % ([round(r[0], 3) for r in ours], [round(r[0], 3) for r in mrtrix],
                                                  [round(r[0], 3) for r in dipy]))
+if args.json:
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import bejson
+
+    def tool(label, name, fps):
+        s, f, ns = medians[name]
+        return bejson.side(label, value=fps, unit="fibers/s", seconds=s,
+                           detail="%d fibers from %d seeds" % (f, ns))
+
+    names = list(medians)
+    bejson.write(args.json, "bench_tracking", [bejson.row(
+        "tracking, %d seeds, %g deg phantom (%s)" % (n, args.angle, args.model),
+        tool("FiberTracking", names[0], fo),
+        [tool("MRtrix tckgen SD_STREAM -nthreads %d" % args.threads, names[1], fm),
+         tool("DIPY LocalTracking (1 thread, %d seeds)" % nd, names[2], fd)],
+        # issue 4: fibers per second >= 1x MRtrix SD_STREAM and >= 10x DIPY
+        [bejson.ratio("vs MRtrix per fiber", fo / fm, "x", ">=", 1),
+         bejson.ratio("vs DIPY per fiber", fo / fd, "x", ">=", 10),
+         bejson.ratio("vs MRtrix per seed", so / smr, "x"),
+         bejson.ratio("vs DIPY per seed", so / sd, "x")],
+        "medians of %d runs, %d threads" % (args.runs, args.threads))])

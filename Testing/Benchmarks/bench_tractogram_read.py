@@ -130,6 +130,7 @@ def main():
                     help="path to the bench_read executable (default: $BENCH_READ)")
     ap.add_argument("--keep", action="store_true",
                     help="keep the generated files (and reuse existing ones of the same size)")
+    ap.add_argument("--json", default="", help="also write the measured rows to this file (see bejson.py)")
     ap.add_argument("--generate", nargs=2, metavar=("FORMAT", "PATH"), help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.generate:  # child mode: write one file and exit
@@ -168,6 +169,17 @@ def main():
     print("|" + "|".join("---" for _ in head) + "|")
     for r in rows:
         print(f"| {r[0]} | {r[1]:.3f} | {r[2]:.3f} | {r[3]:.1f}x | {r[4]:.0f} | {r[5]:.0f} | {r[6]:.0f} | {r[7]:.3f} |")
+    if args.json:
+        sys.path.insert(0, here)
+        import bejson
+        # targets of issue 1: >= 10x nibabel's load, peak memory <= 1.3x the raw points
+        bejson.write(args.json, "bench_tractogram_read", [bejson.row(
+            f"`.{r[0]}` read, {args.streamlines:,} x {args.points} points",
+            bejson.side("be::readTractogram", seconds=r[1], peak_mb=r[4]),
+            [bejson.side("nibabel.streamlines.load", seconds=r[2], peak_mb=r[5])],
+            [bejson.ratio("vs nibabel", r[3], "x faster", ">=", 10),
+             bejson.ratio("peak memory / raw points", r[7], "x", "<=", 1.3)],
+            f"median of {args.runs} after a warm-up; raw points {r[6]:.0f} MB") for r in rows])
 
 
 if __name__ == "__main__":
