@@ -96,7 +96,12 @@ def machine():
             gl = m.group(1).strip() if m else "unknown (glxinfo printed none)"
         except (OSError, subprocess.SubprocessError):
             gl = "unknown (glxinfo failed)"
-    return dict(cpu=cpu, cores=os.cpu_count(), ram_gb=ram, gl=gl)
+    try:
+        commit = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"], capture_output=True,
+                                text=True, timeout=30).stdout.strip() or "unknown"
+    except (OSError, subprocess.SubprocessError):
+        commit = "unknown"
+    return dict(cpu=cpu, cores=os.cpu_count(), ram_gb=ram, gl=gl, commit=commit)
 
 
 # --- running -----------------------------------------------------------------------------------
@@ -325,11 +330,11 @@ def main():
     total = time.perf_counter() - t_all
     load1 = loadavg()
 
-    head = ("Benchmarks%s, %s, %s, %d cores, %.0f GB RAM, GL renderer %s; load average (1/5/15 min) %s at "
+    head = ("Benchmarks%s, %s, commit %s, %s, %d cores, %.0f GB RAM, GL renderer %s; load average (1/5/15 min) %s at "
             "the start, %s at the end; total wall time %.1f min (%s)." % (
                 " (QUICK MODE: tiny sizes, one repetition; a check that the runner works, not measurements)"
                 if args.quick else "",
-                started.strftime("%Y-%m-%d %H:%M UTC"), mach["cpu"], mach["cores"], mach["ram_gb"], mach["gl"],
+                started.strftime("%Y-%m-%d %H:%M UTC"), mach["commit"], mach["cpu"], mach["cores"], mach["ram_gb"], mach["gl"],
                 "/".join(load0), "/".join(load1), total / 60,
                 ", ".join("%s %.0f s" % (r["name"], r["wall"]) for r in results)))
     lines = [head, ""] + table(results, args.quick) + [
