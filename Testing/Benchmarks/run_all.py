@@ -64,6 +64,11 @@ def benchmarks(build, plugin, tmp):
     ]
 
 
+# the option that sets each benchmark's repetitions (bench_geometry runs each pipeline once)
+REPEAT = {"read": "--runs", "hardi": "--runs", "csd": "--runs", "tracking": "--runs", "streamtubes": "--frames",
+          "fiber_hull": "--rounds"}
+
+
 # --- the machine ------------------------------------------------------------------------------
 def loadavg():
     try:
@@ -274,6 +279,9 @@ def main():
     ap.add_argument("--quick", action="store_true", help="tiny sizes, one repetition: checks it runs")
     ap.add_argument("--only", default="", help="comma-separated benchmark names")
     ap.add_argument("--timeout", type=float, default=0, help="seconds per benchmark (default 3600, quick 120)")
+    ap.add_argument("--runs", type=int, default=0,
+                    help="repetitions for every benchmark that repeats (--runs / --frames / --rounds); "
+                         "default: each benchmark's README value (3, 3, 3, 5, -, 7, 7)")
     ap.add_argument("--list", action="store_true")
     args = ap.parse_args()
     build = os.path.abspath(args.build)
@@ -307,6 +315,10 @@ def main():
             cmd = base + [os.path.join(HERE, script)] + params  # quick replaces the full parameters
         else:
             cmd = base + [os.path.join(HERE, script)] + full + params
+        if args.runs and not args.quick:
+            flag = REPEAT.get(name)
+            if flag:
+                cmd += [flag, str(args.runs)] + (["--min-frames", str(min(3, args.runs))] if flag == "--frames" else [])
         env = dict(os.environ, **extra_env)
         res = dict(name=name, script=script, shown=("%s" % " ".join("%s=%s" % kv for kv in extra_env.items()) + " "
                                                    if extra_env else "") + shown(cmd, build, plugin))
