@@ -121,6 +121,11 @@ be_add_test(clientserver_demo clientserver 300 ${be_py}/test_demo.sh ${be_out}/d
 be_add_pvpython(example_real_data_dipy render 180 test_real_data.py ${BE_PYTHON} dwi)
 # ... and from DIPY's own SH fit of it (SHImageReader, descoteaux07 basis)
 be_add_pvpython(example_real_data_dipy_sh render 180 test_real_data.py ${BE_PYTHON} sh)
+# ... from an MRtrix3 FOD (mrconvert -fslgrad, dwi2response fa, dwi2fod csd) of an oblique,
+# det < 0 copy, and from tractograms written by MRtrix tckgen (.tck) and DIPY/nibabel (.trk)
+be_add_pvpython(example_real_data_mrtrix_fod render 180 test_real_data.py ${BE_PYTHON} fod)
+be_add_pvpython(example_real_data_tracts render 180 test_real_data.py ${BE_PYTHON} tracts)
+set_tests_properties(example_real_data_mrtrix_fod example_real_data_tracts PROPERTIES SKIP_RETURN_CODE 77)
 
 # --- tracking scores against MRtrix3 SD_STREAM and DIPY (45 degrees, SNR 25; skipped without them)
 be_add_pvpython(tracking_scores_peers pvpython 300 check_tracking_scores.py --sources phantom --snrs 25 --angles 45 --seeds 300 --check)
