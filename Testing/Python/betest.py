@@ -53,6 +53,11 @@ def finish():
         _release_views()
     if _failures:
         print("%d check(s) failed" % len(_failures), flush=True)
+        if os.environ.get("BE_GUI"):
+            # sys.exit inside the Qt client's --script ends paraview before its Python shell
+            # hands the script's output to stdout: every FAIL line would be lost. The GUI
+            # harness reads the verdict from that output instead.
+            return
         sys.exit(1)
     # Returning (not sys.exit) lets pvbatch under MPI reach MPI_Finalize on every rank.
     print("all checks passed", flush=True)
