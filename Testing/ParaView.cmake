@@ -115,6 +115,15 @@ foreach(f fig1_streamtubes fig2_color_codings fig3_marker_cutaway fig4_view_cent
 endforeach()
 # scripts/demo.py end to end, then its state file reopened with LoadState and rendered
 be_add_test(demo_phantom render 300 ${be_py}/test_demo.sh ${be_out}/demo)
+set_tests_properties(demo_phantom PROPERTIES FIXTURES_SETUP demo_out)
+if(BE_PARAVIEW)
+  # ... and in the Qt client: paraview --state=... as a user opens it (screenshot vs the demo's
+  # Figure 7), then LoadState inside paraview --script (pipeline, representations, render)
+  be_add_test(gui_demo_state render 180 ${be_harness}/gui_state.sh ${be_out}/demo/bundleexplorer.pvsm
+    ${be_out}/demo/fig7_plane.png ${be_out}/gui_demo_state_screen.png ${be_py}/test_gui_demo_state.py)
+  set_tests_properties(gui_demo_state PROPERTIES FIXTURES_REQUIRED "xvfb;demo_out"
+    ENVIRONMENT "${be_env};PV_PLUGIN_PATH=${BE_PLUGIN_DIR};BE_DEMO_DIR=${be_out}/demo")
+endif()
 # the same against a pvserver (scripts/demo.sh --server)
 be_add_test(clientserver_demo clientserver 300 ${be_py}/test_demo.sh ${be_out}/demo_server --server)
 # the real-data recipe on a DIPY-simulated DWI (NIfTI + bvals/bvecs)

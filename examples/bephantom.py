@@ -132,6 +132,16 @@ def hull(src, v, color=(0.55, 0.65, 0.85), **props):
     return d
 
 
+def layout(v):
+    """Puts view v in a layout of its own size (once), as the Qt client needs for a state file:
+    views outside any layout load but are not shown."""
+    if GetLayout(v) is None:
+        lay = CreateLayout("BundleExplorer")
+        AssignViewToLayout(view=v, layout=lay)
+        lay.SetSize(*[int(x) for x in v.ViewSize])
+    return GetLayout(v)
+
+
 def camera(v, position, focal=(0, 0, 0), up=(0, 0, 1), angle=30):
     v.CameraPosition = list(position)
     v.CameraFocalPoint = list(focal)

@@ -107,6 +107,7 @@ be.hide_all(v)                 # Figure 9
 be.tubes(g["dist10"], v, coding="Hull Distance", radius=0.004 * size, MaxDistance=0.15 * size)
 be.hull(g["hull0"], v)
 be.shoot(v, os.path.join(args.out, "real_distance.png"))
+be.layout(v)   # so that paraview --state shows the view, not just the pipeline
 SaveState(os.path.join(args.out, "real.pvsm"))
 be.progress("wrote %s" % os.path.join(args.out, "real.pvsm"))
 be.release()

@@ -93,6 +93,9 @@ be.shoot(view, os.path.join(out, "overview_ismi.png"))
 # bundles' streamtubes), every other filter of the pipeline in the Pipeline Browser.
 fig7_plane.render(view, g, out)
 
+# The Qt client shows only views that sit in a layout (a pvpython view has none): without
+# this, paraview --state opens the pipeline with an empty view area.
+be.layout(view)
 state = os.path.join(out, "bundleexplorer.pvsm")
 SaveState(state)
 progress("wrote %s (open with: paraview --state=%s)" % (state, state))

@@ -38,10 +38,20 @@ td = GetDisplayProperties(FindSource("Distance0"), view)
 betest.check(td.Representation == "Streamtubes" and td.ColorCoding == "Direction",
              "Distance0 is shown as %s / %s" % (td.Representation, td.ColorCoding))
 
+# paraview.simple's first Render would reset the camera the state carries
+import paraview.simple
+paraview.simple._DisableFirstRenderCameraReset()
 path = os.path.join(betest.OUTPUT, "demo_state.png")
 Render(view)
-SaveScreenshot(path, view, ImageResolution=[400, 300])
+SaveScreenshot(path, view, ImageResolution=[800, 600])
 img = betest.read_png(path).astype(int)
+ref = betest.read_png(os.path.join(out, "fig7_plane.png")).astype(int)
+if betest.check(img.shape == ref.shape, "size %s vs the demo's fig7_plane.png %s" % (img.shape, ref.shape)):
+    diff = abs(img - ref)
+    mean, bad = float(diff.mean()), float((diff.max(axis=2) > 40).mean())
+    print("state render vs the demo's fig7_plane.png: mean abs diff %.2f, pixels off by > 40: %.4f"
+          % (mean, bad))
+    betest.check(mean < 4.0 and bad < 0.03, "the reloaded view differs from the demo's Figure 7")
 r, g, b = img[..., 0], img[..., 1], img[..., 2]
 red = ((r > 120) & (r > 2 * g) & (r > 2 * b)).mean()          # bundle 0, direction x
 green = ((g > 100) & (g > 1.3 * r) & (g > 1.5 * b)).mean()     # bundle 1, direction mostly y
