@@ -32,7 +32,8 @@
       <StringVectorProperty name="FileName" command="SetFileName" number_of_elements="1"
                             animateable="0" panel_visibility="never">
         <FileListDomain name="files"/>
-        <Documentation>The 4D NIfTI file of SH coefficients.</Documentation>
+        <Documentation>The 4D image of SH coefficients: NIfTI (.nii, .nii.gz) or MRtrix
+          (.mif, .mif.gz, as dwi2fod writes by default).</Documentation>
       </StringVectorProperty>
       <IntVectorProperty name="Basis" command="SetBasis" number_of_elements="1" default_values="0">
         <EnumerationDomain name="enum">
@@ -102,8 +103,8 @@
                  file_name_method="SetFileName" si_class="vtkSIMetaReaderProxy">
       <Documentation short_help="Read spherical-harmonic (ODF/FOD) NIfTI volumes."
                      long_help="Reads SH coefficient volumes written by MRtrix dwi2fod or DIPY.">
-        Reads a 4D NIfTI volume of even-order spherical-harmonic coefficients (MRtrix dwi2fod
-        FODs, DIPY SH). lmax follows from the number of volumes. The output point array "SH" is
+        Reads a 4D NIfTI or MRtrix (.mif, .mif.gz) volume of even-order spherical-harmonic
+        coefficients (MRtrix dwi2fod FODs, DIPY SH). lmax follows from the number of volumes. The output point array "SH" is
         converted to the MRtrix basis in world space; field data "SHLmax" and "SHBasis".
       </Documentation>
       <SubProxy>
@@ -125,7 +126,7 @@
         <TimeStepsInformationHelper/>
       </DoubleVectorProperty>
       <Hints>
-        <ReaderFactory extensions="nii" filename_patterns="*.nii.gz" file_description="Spherical-harmonic NIfTI (MRtrix/DIPY ODF, FOD)"/>
+        <ReaderFactory extensions="nii mif" filename_patterns="*.nii.gz *.mif.gz" file_description="Spherical-harmonic image (NIfTI or MRtrix .mif: MRtrix/DIPY ODF, FOD)"/>
       </Hints>
     </SourceProxy>
 

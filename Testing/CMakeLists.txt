@@ -32,6 +32,7 @@ add_executable(beUnitTests
   Unit/TestHARDIModel.cpp
   Unit/TestCSD.cpp
   Unit/TestTracking.cpp
+  Unit/TestMifFormat.cpp
 )
 target_link_libraries(beUnitTests PRIVATE beCore GTest::gtest_main)
 # Geometry (OpenVDB, not in the fuzz build): fiber hull, distance, bundle intersection.

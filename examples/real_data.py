@@ -3,8 +3,8 @@ paper's figures, through the same pipeline as the phantom demo.
 
     pvpython examples/real_data.py OUTDIR --dwi dwi.nii.gz \\
         --seed0=X,Y,Z,R --seed1=X,Y,Z,R          # world (RAS mm) seed spheres, one per bundle
-    pvpython examples/real_data.py OUTDIR --sh fod.nii.gz [--basis "DIPY descoteaux07"] \
-        --seed0=... --seed1=...                  # an SH/FOD image (MRtrix dwi2fod, DIPY)
+    pvpython examples/real_data.py OUTDIR --sh fod.mif [--basis "DIPY descoteaux07"] \
+        --seed0=... --seed1=...                  # an SH/FOD image (MRtrix dwi2fod .mif/.nii, DIPY)
     pvpython examples/real_data.py OUTDIR --tracts cst.tck cc.trk   # skip modeling/tracking
 
 bvals/bvecs are found beside the image (<stem>.bval/.bvec, <stem>.bvals/.bvecs, bvals/bvecs)
@@ -38,7 +38,7 @@ def sphere(text):
 # one argument X,Y,Z,R written as --seed0=X,Y,Z,R (pvpython takes "-25" for its own option)
 ap.add_argument("--seed0", type=sphere, metavar="X,Y,Z,R")
 ap.add_argument("--seed1", type=sphere, metavar="X,Y,Z,R")
-ap.add_argument("--sh", help="SH/FOD NIfTI instead of --dwi (MRtrix dwi2fod or DIPY)")
+ap.add_argument("--sh", help="SH/FOD image instead of --dwi: MRtrix dwi2fod .mif/.mif.gz or NIfTI, DIPY NIfTI")
 ap.add_argument("--basis", default="MRtrix", choices=["MRtrix", "DIPY descoteaux07"])
 ap.add_argument("--tracts", nargs=2, metavar=("BUNDLE0", "BUNDLE1"))
 args = ap.parse_args()

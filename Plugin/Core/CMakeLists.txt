@@ -14,7 +14,9 @@ add_library(beCore STATIC
   src/SingleFiberResponse.cpp
   src/Tracking.cpp
   src/DistanceTransform.cpp
+  src/MifFormat.cpp
 )
 target_include_directories(beCore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(beCore PUBLIC Eigen3::Eigen PRIVATE PkgConfig::LIBZIP)
+find_package(ZLIB REQUIRED)
+target_link_libraries(beCore PUBLIC Eigen3::Eigen PRIVATE PkgConfig::LIBZIP ZLIB::ZLIB)
 target_compile_options(beCore PRIVATE -Wall -Wextra)

@@ -1,6 +1,9 @@
 #include "vtkBENIfTIReaderBase.h"
 #include "vtkBEImagePiece.h"
 
+#include "be/Error.h"
+#include "be/MifFormat.h"
+
 #include "vtkCallbackCommand.h"
 #include "vtkCommand.h"
 #include "vtkDoubleArray.h"
@@ -62,6 +65,16 @@ vtkIdType ScaleToFloat(const T* in, vtkIdType n, double slope, double inter, flo
   return bad;
 }
 
+bool IsMif(const char* name)
+{
+  const std::string f = name ? name : "";
+  auto ends = [&](const char* e) {
+    const size_t n = std::char_traits<char>::length(e);
+    return f.size() >= n && f.compare(f.size() - n, n, e) == 0;
+  };
+  return ends(".mif") || ends(".mif.gz");
+}
+
 std::string Trim(std::string s)
 {
   while (!s.empty() && (s.back() == '\n' || s.back() == ' '))
@@ -88,6 +101,18 @@ vtkBENIfTIReaderBase::~vtkBENIfTIReaderBase()
 //------------------------------------------------------------------------------
 int vtkBENIfTIReaderBase::CanReadFile(const char* fname)
 {
+  if (fname && IsMif(fname))
+  {
+    try
+    {
+      be::readMifHeader(fname);
+      return 1;
+    }
+    catch (const std::exception&)
+    {
+      return 0;
+    }
+  }
   vtkNew<vtkNIFTIImageReader> r;
   return fname && r->CanReadFile(fname) ? 1 : 0;
 }
@@ -112,6 +137,11 @@ bool vtkBENIfTIReaderBase::ReadHeader()
   {
     this->HeaderError = std::string(this->FileName) + ": not a regular file (a directory?)";
     return false;
+  }
+
+  if (IsMif(this->FileName))
+  {
+    return this->ReadMifHeader();
   }
 
   vtkNew<vtkNIFTIImageReader> reader;
@@ -268,6 +298,13 @@ bool vtkBENIfTIReaderBase::ReadHeader()
   this->VoxelToRAS[12] = this->VoxelToRAS[13] = this->VoxelToRAS[14] = 0;
   this->VoxelToRAS[15] = 1;
 
+  return this->SplitAffine(a) && this->ProcessHeader();
+}
+
+//------------------------------------------------------------------------------
+bool vtkBENIfTIReaderBase::SplitAffine(const double a[3][4])
+{
+  const std::string fn = this->FileName;
   // Split the affine into spacing (column norms) and a direction matrix (unit columns).
   for (int c = 0; c < 3; ++c)
   {
@@ -287,7 +324,45 @@ bool vtkBENIfTIReaderBase::ReadHeader()
   {
     this->Origin[r] = a[r][3];
   }
-  return this->ProcessHeader();
+  return true;
+}
+
+//------------------------------------------------------------------------------
+bool vtkBENIfTIReaderBase::ReadMifHeader()
+{
+  // MRtrix's own format: the voxel index runs along the header's axes (storage order and
+  // flips are undone when the data is read), world = transform * diag(vox) * index.
+  try
+  {
+    const be::MifHeader h = be::readMifHeader(this->FileName);
+    const long long nvol = h.dim.size() > 3 ? h.dim[3] : 1;
+    if (nvol > 65535)
+    {
+      this->HeaderError = std::string(this->FileName) + ": " + std::to_string(nvol) + " volumes is not plausible";
+      return false;
+    }
+    for (int i = 0; i < 3; ++i)
+    {
+      this->Dimensions[i] = static_cast<int>(h.dim[i]);
+    }
+    this->NumberOfVolumes = static_cast<int>(nvol);
+    this->SlicesReversed = false;
+    this->VoxelToRAS = be::mifVoxelToRAS(h);
+  }
+  catch (const std::exception& e)
+  {
+    this->HeaderError = e.what();
+    return false;
+  }
+  double a[3][4];
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 4; ++c)
+    {
+      a[r][c] = this->VoxelToRAS[4 * r + c];
+    }
+  }
+  return this->SplitAffine(a) && this->ProcessHeader();
 }
 
 //------------------------------------------------------------------------------
@@ -322,6 +397,38 @@ int vtkBENIfTIReaderBase::RequestData(
     return 0;
   }
 
+  const int nc = this->NumberOfVolumes;
+  const vtkIdType nvox = vtkIdType(this->Dimensions[0]) * this->Dimensions[1] * this->Dimensions[2];
+  vtkNew<vtkFloatArray> data;
+  data->SetName(this->GetArrayName());
+  data->SetNumberOfComponents(nc);
+  if (IsMif(this->FileName))
+  {
+    try
+    {
+      const std::vector<float> v = be::readMifData(this->FileName, be::readMifHeader(this->FileName));
+      data->SetNumberOfTuples(nvox);
+      vtkIdType nonFinite = 0;
+      float* out = data->GetPointer(0);
+      for (size_t i = 0; i < v.size(); ++i)
+      {
+        const bool ok = std::isfinite(v[i]);
+        nonFinite += ok ? 0 : 1;
+        out[i] = ok ? v[i] : 0.0f;
+      }
+      if (nonFinite)
+      {
+        vtkWarningMacro(<< this->FileName << ": " << nonFinite << " NaN/Inf voxel values were replaced by 0");
+      }
+    }
+    catch (const std::exception& e)
+    {
+      vtkErrorMacro(<< e.what());
+      return 0;
+    }
+    return this->FinishOutput(data, outInfo, output);
+  }
+
   vtkNew<vtkNIFTIImageReader> reader;
   ErrorCatcher catcher(reader);
   reader->SetFileName(this->FileName);
@@ -329,7 +436,6 @@ int vtkBENIfTIReaderBase::RequestData(
   reader->Update();
   vtkImageData* img = reader->GetOutput();
   vtkDataArray* raw = img->GetPointData()->GetScalars();
-  const vtkIdType nvox = vtkIdType(this->Dimensions[0]) * this->Dimensions[1] * this->Dimensions[2];
   if (!catcher.Message.empty() || !raw || raw->GetNumberOfTuples() != nvox ||
     raw->GetNumberOfComponents() != this->NumberOfVolumes)
   {
@@ -346,10 +452,6 @@ int vtkBENIfTIReaderBase::RequestData(
     slope = 1;
     inter = 0;
   }
-  const int nc = this->NumberOfVolumes;
-  vtkNew<vtkFloatArray> data;
-  data->SetName(this->GetArrayName());
-  data->SetNumberOfComponents(nc);
   data->SetNumberOfTuples(nvox);
   float* out = data->GetPointer(0);
   vtkIdType nonFinite = 0;
@@ -368,6 +470,12 @@ int vtkBENIfTIReaderBase::RequestData(
                     << " NaN/Inf voxel values were replaced by 0");
   }
 
+  return this->FinishOutput(data, outInfo, output);
+}
+
+//------------------------------------------------------------------------------
+int vtkBENIfTIReaderBase::FinishOutput(vtkFloatArray* data, vtkInformation* outInfo, vtkImageData* output)
+{
   vtkNew<vtkImageData> full;
   full->SetExtent(0, this->Dimensions[0] - 1, 0, this->Dimensions[1] - 1, 0, this->Dimensions[2] - 1);
   full->SetSpacing(this->Spacing);

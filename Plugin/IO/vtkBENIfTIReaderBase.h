@@ -23,17 +23,19 @@
 #include <array>
 #include <string>
 
+class vtkFloatArray;
+
 class BUNDLEEXPLORERIO_EXPORT vtkBENIfTIReaderBase : public vtkImageAlgorithm
 {
 public:
   vtkTypeMacro(vtkBENIfTIReaderBase, vtkImageAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
-  /// The NIfTI file (.nii or .nii.gz). Default: none.
+  /// The NIfTI file (.nii or .nii.gz), or an MRtrix image (.mif, .mif.gz). Default: none.
   vtkSetStringMacro(FileName);
   vtkGetStringMacro(FileName);
 
-  /// Whether a file has a NIfTI-1/NIfTI-2 header (used by File > Open to pick readers).
+  /// Whether a file has a NIfTI-1/NIfTI-2 header or is an MRtrix image (used by File > Open).
   virtual int CanReadFile(const char* fname);
 
   /// Number of volumes (4th dimension) found by the last RequestInformation.
@@ -68,6 +70,9 @@ private:
   vtkBENIfTIReaderBase(const vtkBENIfTIReaderBase&) = delete;
   void operator=(const vtkBENIfTIReaderBase&) = delete;
   bool ReadHeader();
+  bool ReadMifHeader();
+  bool SplitAffine(const double a[3][4]);
+  int FinishOutput(vtkFloatArray* data, vtkInformation* outInfo, vtkImageData* output);
   double Origin[3] = { 0, 0, 0 };
   double Spacing[3] = { 1, 1, 1 };
   double Direction[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };

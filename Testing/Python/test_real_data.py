@@ -8,8 +8,9 @@ every image shows what its figure must show.
 Mode "sh": the same from DIPY's own CSA ODF fit of that data (sh_dipy.nii.gz, descoteaux07
 basis, fitted against the FSL bvecs) through SHImageReader instead of the DWI.
 Mode "fod": from an MRtrix3 FOD of an oblique, det < 0 copy of the data set
-(make_mrtrix_dataset.py: mrconvert -fslgrad, dwi2response fa, dwi2fod csd, then
-mrconvert -strides -1,2,3,4 to fod.nii.gz) with the reader's default MRtrix basis.
+(make_mrtrix_dataset.py: mrconvert -fslgrad, dwi2response fa, dwi2fod csd -> fod.mif) with
+the reader's default MRtrix basis; the same FOD converted by mrconvert -strides -1,2,3,4 to
+fod.nii.gz must read as the same coefficients at the same world points.
 Mode "tracts": --tracts with tractograms written by other tools for that oblique copy: an
 MRtrix tckgen SD_STREAM .tck (bundle 0) and a DIPY LocalTracking .trk saved by
 dipy.io.streamline.save_trk (bundle 1); no modeling or tracking here.
@@ -59,10 +60,10 @@ os.environ["BE_PLUGIN"] = betest.PLUGIN
 seeds = ["--seed%d=%s" % (i, ",".join("%g" % v for v in s)) for i, s in enumerate(truth["seeds"])]
 source = {"dwi": ["--dwi", os.path.join(data, "dwi.nii.gz")] + seeds,
           "sh": ["--sh", os.path.join(data, "sh_dipy.nii.gz"), "--basis=DIPY descoteaux07"] + seeds,
-          "fod": ["--sh", os.path.join(data, "fod.nii.gz")] + seeds,
+          "fod": ["--sh", os.path.join(data, "fod.mif")] + seeds,
           "tracts": ["--tracts", os.path.join(data, "bundle0.tck"), os.path.join(data, "bundle1.trk")]}
 sys.argv = ["real_data.py", out] + source[mode]
-runpy.run_path(os.path.join(root, "examples", "real_data.py"), run_name="__main__")
+recipe = runpy.run_path(os.path.join(root, "examples", "real_data.py"), run_name="__main__")
 
 crossing = np.array(truth["crossing"], float)
 for name, axis, dname in zip(("Bundle0", "Bundle1"), truth["axes"], ("Distance0", "Distance1")):
@@ -94,6 +95,30 @@ for name, axis, dname in zip(("Bundle0", "Bundle1"), truth["axes"], ("Distance0"
     betest.check(np.median(lengths) > 40, "%s: fibers stop early" % name)
     betest.check(near > 0.95, "%s is not on its simulated axis (%.3f near it)" % (name, near))
     betest.check(inside > 0.98, "%s: the hull leaves %.3f of the fiber points outside" % (name, 1 - inside))
+
+if mode == "fod":
+    SHImageReader = recipe["SHImageReader"]   # the plugin's proxy, loaded by the recipe
+    imgs = [servermanager.Fetch(SHImageReader(FileNames=[os.path.join(data, f)])) for f in ("fod.mif", "fod.nii.gz")]
+    sh = [vtk_to_numpy(i.GetPointData().GetArray("SH")) for i in imgs]
+    def vtk_affine(im):   # VTK point index -> world, from the image's own geometry
+        m = np.eye(4)
+        d = np.array([im.GetDirectionMatrix().GetElement(r, c) for r in range(3) for c in range(3)]).reshape(3, 3)
+        m[:3, :3] = d @ np.diag(im.GetSpacing())
+        m[:3, 3] = im.GetOrigin()
+        return m
+    aff = [vtk_affine(i) for i in imgs]
+    dims = imgs[0].GetDimensions()
+    ijk = np.stack(np.meshgrid(*[np.arange(n) for n in dims], indexing="ij"), -1).reshape(-1, 3)
+    ijk = ijk[np.lexsort((ijk[:, 0], ijk[:, 1], ijk[:, 2]))]   # VTK point order: i fastest
+    world = ijk @ aff[0][:3, :3].T + aff[0][:3, 3]
+    other = np.linalg.solve(aff[1][:3, :3], (world - aff[1][:3, 3]).T).T
+    on_grid = float(np.abs(other - np.round(other)).max())
+    o = np.round(other).astype(int)
+    d1 = imgs[1].GetDimensions()
+    err = float(np.abs(sh[0] - sh[1][o[:, 0] + d1[0] * (o[:, 1] + d1[1] * o[:, 2])]).max())
+    print("fod.mif vs mrconvert's fod.nii.gz at the same world points: max |SH difference| %.2e "
+          "(max |SH| %.2f), grid offset %.1e voxels" % (err, float(np.abs(sh[0]).max()), on_grid), flush=True)
+    betest.check(on_grid < 1e-3 and err < 1e-5, "fod.mif and fod.nii.gz read differently")
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 EXPECT = {
