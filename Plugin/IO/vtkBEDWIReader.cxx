@@ -101,6 +101,18 @@ bool vtkBEDWIReader::FindGradientFiles()
 //------------------------------------------------------------------------------
 bool vtkBEDWIReader::ProcessHeader()
 {
+  const std::string fn = this->FileName;
+  auto endsWith = [&fn](const std::string& e) {
+    return fn.size() >= e.size() && fn.compare(fn.size() - e.size(), e.size(), e) == 0;
+  };
+  if (endsWith(".mif") || endsWith(".mif.gz"))
+  {
+    // MRtrix keeps the gradients in the header (dw_scheme, scanner frame), and FSL bvecs
+    // exported for another copy of the image may refer to other axes: refuse, say how.
+    this->HeaderError = fn + ": a DWI in MRtrix format is not read (its dw_scheme is not used); "
+      "convert it with: mrconvert " + fn + " -export_grad_fsl dwi.bvec dwi.bval dwi.nii.gz";
+    return false;
+  }
   if (!this->FindGradientFiles())
   {
     return false;
