@@ -3,7 +3,7 @@ include(GoogleTest)
 # --- fuzz: libFuzzer targets for each tractogram parser (clang only) -----------------------
 set(BE_FUZZ_SECONDS 60 CACHE STRING "How long each fuzz test runs")
 if(BE_FUZZ)
-  foreach(fmt tck trk trx)
+  foreach(fmt tck trk trx mif)
     add_executable(fuzz_${fmt} Fuzz/fuzz_${fmt}.cpp)
     target_compile_options(fuzz_${fmt} PRIVATE -fsanitize=fuzzer)
     target_link_options(fuzz_${fmt} PRIVATE -fsanitize=fuzzer)

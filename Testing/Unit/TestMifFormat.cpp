@@ -98,6 +98,11 @@ TEST(MifFormat, BadInputNamesTheFile)
   expectError("mrtrix image\ndim: 2,2\nvox: 1,1\nlayout: +0,+1\ndatatype: Float32LE\nfile: . 100\nEND\n", "at least 3");
   expectError("mrtrix image\ndim: 2,2,2\nvox: 1,1,1\nlayout: +0,+0,+2\ndatatype: Float32LE\nfile: . 100\nEND\n", "permutation");
   expectError("mrtrix image\ndim: 2,2,2\nvox: 1,1,1\nlayout: +0,+1,+2\ndatatype: CFloat32LE\nfile: . 100\nEND\n", "unsupported");
+  expectError("mrtrix image\ndim: 100000,100000,100000\nvox: 1,1,1\nlayout: +0,+1,+2\ndatatype: Float32LE\nfile: . 100\nEND\n",
+              "not plausible");
+  expectError("mrtrix image\ndim: 1e30,1,1\nvox: 1,1,1\nlayout: +0,+1,+2\ndatatype: Float32LE\nfile: . 100\nEND\n",
+              "positive integer");
+  expectError(ok + "file: . 100000\nEND\n", "truncated");
   std::string trunc = ok + "file: . 128\nEND\n";
   trunc.resize(128, ' ');
   expectError(trunc + "abcd", "truncated");

@@ -10,6 +10,8 @@
 #include <memory>
 #include <sstream>
 
+#include <sys/stat.h>
+
 namespace be {
 namespace {
 
@@ -128,7 +130,7 @@ MifHeader readMifHeader(const std::string& path)
     if (key == "dim") {
       for (const auto& v : splitComma(val)) {
         const double d = toDouble(path, key, v);
-        if (d < 1 || d != std::floor(d)) throw FormatError(path, "dimension '" + v + "' is not a positive integer");
+        if (d < 1 || d != std::floor(d) || d > 1e9) throw FormatError(path, "dimension '" + v + "' is not a positive integer (up to 1e9)");
         h.dim.push_back(static_cast<long long>(d));
       }
     } else if (key == "vox") {
@@ -154,6 +156,8 @@ MifHeader readMifHeader(const std::string& path)
       std::string name;
       fs >> name;
       if (!(fs >> h.dataOffset)) h.dataOffset = 0;
+      if (h.dataOffset < 0) throw FormatError(path, "negative data offset");
+      if (name.empty()) throw FormatError(path, "'file:' names no file");
       if (name == ".") h.dataFile = path;
       else {
         const auto slash = path.find_last_of('/');
@@ -186,6 +190,9 @@ MifHeader readMifHeader(const std::string& path)
   }
   for (size_t a = 4; a < h.dim.size(); ++a)
     if (h.dim[a] != 1) throw FormatError(path, "images with more than 4 non-trivial dimensions are not read");
+  double bytes = parseType(path, h.datatype).bytes;
+  for (auto d : h.dim) bytes *= double(d);
+  if (bytes > double(1LL << 38)) throw FormatError(path, "the header promises more than 256 GiB of voxels (not plausible)");
   for (int a = 0; a < 3; ++a)
     if (!(h.vox[a] > 0) || !std::isfinite(h.vox[a])) throw FormatError(path, "voxel size must be positive");
   return h;
@@ -214,11 +221,17 @@ std::vector<float> readMifData(const std::string& path, const MifHeader& h)
   long long total = 1;
   for (auto d : h.dim) total *= d;
   const long long nv = n > 3 ? h.dim[3] : 1;
+  const size_t need = size_t(total) * t.bytes;
+  const bool gz = h.dataFile.size() > 3 && h.dataFile.compare(h.dataFile.size() - 3, 3, ".gz") == 0;
+  struct stat st;
+  if (!gz && stat(h.dataFile.c_str(), &st) == 0 && double(h.dataOffset) + double(need) > double(st.st_size))
+    throw FormatError(path, "truncated: the header promises " + std::to_string(need) + " bytes of voxels at offset " +
+                              std::to_string(h.dataOffset) + ", the file has " + std::to_string(st.st_size) + " bytes");
   GzFile in(h.dataFile);
   if (!in.f) throw FormatError(path, "cannot open the data file " + h.dataFile);
   if (gzseek(in.f, h.dataOffset, SEEK_SET) != h.dataOffset)
     throw FormatError(path, "data offset " + std::to_string(h.dataOffset) + " is past the end of " + h.dataFile);
-  std::vector<unsigned char> raw(size_t(total) * t.bytes);
+  std::vector<unsigned char> raw(need);
   size_t got = 0;
   while (got < raw.size()) {
     const unsigned chunk = unsigned(std::min<size_t>(raw.size() - got, 1u << 30));
