@@ -135,12 +135,26 @@ foreach(f fig1_streamtubes fig2_color_codings fig3_marker_cutaway fig4_view_cent
 endforeach()
 # scripts/demo.py end to end, then its state file reopened with LoadState and rendered
 be_add_test(demo_phantom render 300 ${be_py}/test_demo.sh ${be_out}/demo)
+set_tests_properties(demo_phantom PROPERTIES FIXTURES_SETUP demo_out)
+if(BE_PARAVIEW)
+  # ... and in the Qt client: paraview --state=... as a user opens it (screenshot vs the demo's
+  # Figure 7), then LoadState inside paraview --script (pipeline, representations, render)
+  be_add_test(gui_demo_state render 180 ${be_harness}/gui_state.sh ${be_out}/demo/bundleexplorer.pvsm
+    ${be_out}/demo/fig7_plane.png ${be_out}/gui_demo_state_screen.png ${be_py}/test_gui_demo_state.py)
+  set_tests_properties(gui_demo_state PROPERTIES FIXTURES_REQUIRED "xvfb;demo_out"
+    ENVIRONMENT "${be_env};PV_PLUGIN_PATH=${BE_PLUGIN_DIR};BE_DEMO_DIR=${be_out}/demo")
+endif()
 # the same against a pvserver (scripts/demo.sh --server)
 be_add_test(clientserver_demo clientserver 300 ${be_py}/test_demo.sh ${be_out}/demo_server --server)
 # the real-data recipe on a DIPY-simulated DWI (NIfTI + bvals/bvecs)
 be_add_pvpython(example_real_data_dipy render 180 test_real_data.py ${BE_PYTHON} dwi)
 # ... and from DIPY's own SH fit of it (SHImageReader, descoteaux07 basis)
 be_add_pvpython(example_real_data_dipy_sh render 180 test_real_data.py ${BE_PYTHON} sh)
+# ... from an MRtrix3 FOD (mrconvert -fslgrad, dwi2response fa, dwi2fod csd) of an oblique,
+# det < 0 copy, and from tractograms written by MRtrix tckgen (.tck) and DIPY/nibabel (.trk)
+be_add_pvpython(example_real_data_mrtrix_fod render 180 test_real_data.py ${BE_PYTHON} fod)
+be_add_pvpython(example_real_data_tracts render 180 test_real_data.py ${BE_PYTHON} tracts)
+set_tests_properties(example_real_data_mrtrix_fod example_real_data_tracts PROPERTIES SKIP_RETURN_CODE 77)
 
 # --- tracking scores against MRtrix3 SD_STREAM and DIPY (45 degrees, SNR 25; skipped without them)
 be_add_pvpython(tracking_scores_peers pvpython 300 check_tracking_scores.py --sources phantom --snrs 25 --angles 45 --seeds 300 --check)

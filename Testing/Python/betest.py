@@ -54,8 +54,9 @@ def finish():
     if _failures:
         print("%d check(s) failed" % len(_failures), flush=True)
         if os.environ.get("BE_GUI"):
-            # sys.exit in the Qt client lost the script's buffered output (the FAIL lines);
-            # gui.sh / gui_shot.sh read the verdict from that output anyway
+            # sys.exit inside the Qt client's --script ends paraview before its Python shell
+            # hands the script's output to stdout: every FAIL line would be lost. The GUI
+            # harness reads the verdict from that output instead.
             return
         sys.exit(1)
     # Returning (not sys.exit) lets pvbatch under MPI reach MPI_Finalize on every rank.
