@@ -292,6 +292,18 @@
         <Documentation>Where no neighbouring peak lies within PeakAngle, accept peaks up to
           MaxAngle instead of stopping (default on).</Documentation>
       </IntVectorProperty>
+      <DoubleVectorProperty name="ReferenceLength" command="SetReferenceLength"
+                            number_of_elements="1" default_values="-1" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="-1" max="20"/>
+        <Documentation>Length of path (mm) over which the fiber's own direction (the chord from
+          the point that far back to the current point) is the reference for choosing each
+          voxel's peak and for the PeakAngle test; a second pass then re-centres the cone on that
+          first estimate so that it follows real bends. -1 (default): one voxel (the smallest
+          spacing), the scale the data resolve; 0: the last step, one pass, as before this
+          option. A reference that moves with every step lets a few noise-merged peaks between
+          two crossing bundles turn the fiber into the other bundle within a few steps; the
+          chord is not moved by sub-voxel noise.</Documentation>
+      </DoubleVectorProperty>
       <DoubleVectorProperty name="MinLength" command="SetMinLength" number_of_elements="1"
                             default_values="10">
         <DoubleRangeDomain name="range" min="0" max="500"/>
@@ -343,6 +355,7 @@
         <Property name="MaxAngle"/>
         <Property name="PeakAngle"/>
         <Property name="PeakAngleFallback"/>
+        <Property name="ReferenceLength"/>
       </PropertyGroup>
       <PropertyGroup label="Stopping">
         <Property name="MinLength"/>

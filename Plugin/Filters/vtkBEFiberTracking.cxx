@@ -157,6 +157,7 @@ int vtkBEFiberTracking::RequestData(
   params.maxAngle = this->MaxAngle;
   params.peakAngle = this->PeakAngle;
   params.peakAngleFallback = this->PeakAngleFallback;
+  params.referenceLength = this->ReferenceLength;
   params.minLength = this->MinLength;
   params.maxLength = this->MaxLength;
   params.gfaThreshold = this->GFAThreshold;
@@ -354,6 +355,8 @@ void vtkBEFiberTracking::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SeedsPerVoxel: " << this->SeedsPerVoxel << "\n";
   os << indent << "StepSize: " << this->StepSize << "\n";
   os << indent << "MaxAngle: " << this->MaxAngle << "\n";
+  os << indent << "PeakAngle: " << this->PeakAngle << "\n";
+  os << indent << "ReferenceLength: " << this->ReferenceLength << "\n";
   os << indent << "MinLength: " << this->MinLength << "\n";
   os << indent << "MaxLength: " << this->MaxLength << "\n";
   os << indent << "GFAThreshold: " << this->GFAThreshold << "\n";

@@ -74,6 +74,10 @@ public:
   vtkSetMacro(PeakAngleFallback, bool);
   vtkGetMacro(PeakAngleFallback, bool);
   vtkBooleanMacro(PeakAngleFallback, bool);
+  /// mm: peaks are chosen against the fiber's direction over this much of its path (the chord);
+  /// negative (default -1): one voxel; 0: the last step (be::TrackingParams::referenceLength).
+  vtkSetMacro(ReferenceLength, double);
+  vtkGetMacro(ReferenceLength, double);
   /// Fibers shorter than this (mm) are dropped. Default 10.
   vtkSetMacro(MinLength, double);
   vtkGetMacro(MinLength, double);
@@ -118,6 +122,7 @@ protected:
   double MaxAngle = 45.0;
   double PeakAngle = 15.0;
   bool PeakAngleFallback = true;
+  double ReferenceLength = -1.0;
   double MinLength = 10.0;
   double MaxLength = 300.0;
   double GFAThreshold = 0.1;

@@ -471,6 +471,94 @@ TEST(Tracking, CrossingsOnPhantomTruth) {
   }
 }
 
+/// The 45-degree crossing as the CSD model gives it at SNR 20 (measured on the DIPY-simulated
+/// phantom, issue 4): in a share `merged` of the crossing voxels the two lobes merged into one
+/// peak between the bundles; in the others both peaks are pulled `pull` degrees towards each
+/// other; every peak has sigmaDeg of noise. Single-fibre voxels get sigmaDeg noise only.
+Field crossingWithMergedLobes(const be::PhantomData& d, double merged, double pull, double sigmaDeg, uint64_t seed) {
+  Field f;
+  f.grid = phantomGrid(d);
+  f.resize(d.numVoxels());
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u01(0, 1);
+  for (size_t v = 0; v < d.numVoxels(); ++v) {
+    std::vector<Vec3> t;
+    for (int b = 0; b < 3; ++b) {
+      const float* p = &d.trueDirections[v * 9 + size_t(3 * b)];
+      if (p[0] != 0 || p[1] != 0 || p[2] != 0)
+        t.push_back(normalized({ p[0], p[1], p[2] }));
+    }
+    std::vector<Vec3> dirs;
+    if (t.size() == 2) {
+      if (dot(t[0], t[1]) < 0)
+        t[1] = { -t[1][0], -t[1][1], -t[1][2] };
+      const Vec3 mid = normalized({ t[0][0] + t[1][0], t[0][1] + t[1][1], t[0][2] + t[1][2] });
+      if (u01(rng) < merged) {
+        dirs.push_back(perturb(mid, sigmaDeg, rng));
+      } else {
+        const double half = std::acos(std::min(1.0, dot(t[0], mid)));
+        const double s = std::sin(half - pull * kPi / 180) / std::sin(half);
+        for (const Vec3& a : t) {
+          // a rotated by `pull` towards mid, in their plane (slerp).
+          const double c = std::sin(pull * kPi / 180) / std::sin(half);
+          dirs.push_back(perturb(normalized({ s * a[0] + c * mid[0], s * a[1] + c * mid[1], s * a[2] + c * mid[2] }), sigmaDeg, rng));
+        }
+      }
+    } else {
+      for (const Vec3& a : t)
+        dirs.push_back(perturb(a, sigmaDeg, rng));
+    }
+    f.setPeaks(v, dirs);
+  }
+  return f;
+}
+
+TEST(Tracking, MergedCrossingLobesDoNotHandFibersOver) {
+  // With the last step as the reference for the peak choice (referenceLength 0) the
+  // acceptance cone moves with the fiber: merged peaks between the bundles turn it a little,
+  // which brings the next ones into the cone, until the other bundle's peaks are in it. The
+  // default reference (the chord over one voxel) is not moved by single voxels.
+  const be::PhantomData d = be::makePhantom(crossing(45));
+  const be::VoxelGrid g = phantomGrid(d);
+  const Vec3 axis{ 1, 0, 0 };
+  const auto seeds = bundleSeeds(d, g, 0, axis, -24, 6, 2);
+  ASSERT_GT(seeds.size(), 100u);
+  // The field's parameters are those measured on HARDIModel(CSD) of the DIPY-simulated 45-degree,
+  // SNR 20 phantom: 16% of the crossing voxels with a single (merged) peak, bundle 0's peak
+  // pulled 1-4 degrees (median-mean) towards the other bundle, a few degrees of scatter. Here
+  // the merged voxels are independent per voxel and sit exactly between the bundles, harsher
+  // than the real field, where the default meets the issue's 1% (check_tracking_scores.py,
+  // ctest tracking_scores_peers): per draw the default jumps 0-15% here. The test checks the
+  // mechanism: in every draw no more jumps and no fewer points in the bundle than with the
+  // last step as the reference, and on average at least 1.5 times fewer jumps.
+  double oldJumps = 0, newJumps = 0, newIn = 0;
+  const int draws = 5;
+  for (uint64_t seed = 1; seed <= uint64_t(draws); ++seed) {
+    const Field f = crossingWithMergedLobes(d, 0.16, 3.0, 4.0, seed);
+    Metrics m[2];
+    for (int mode = 0; mode < 2; ++mode) {
+      be::TrackingParams p;
+      p.referenceLength = mode == 0 ? 0.0 : -1.0;
+      const be::Tracker tracker(f.view(), p);
+      m[mode] = score(d, g, be::trackAll(tracker, seeds, 2), 0, axis);
+      char what[64];
+      std::snprintf(what, sizeof(what), "draw %d, reference %s", int(seed), mode == 0 ? "last step" : "one voxel");
+      print(what, m[mode]);
+    }
+    oldJumps += m[0].jumpRate() / draws;
+    newJumps += m[1].jumpRate() / draws;
+    newIn += m[1].inDilatedShare() / draws;
+    EXPECT_LE(m[1].jumpRate(), m[0].jumpRate()) << "draw " << seed;
+    EXPECT_GE(m[1].inDilatedShare(), m[0].inDilatedShare()) << "draw " << seed;
+    EXPECT_LE(m[1].meanAngle, m[0].meanAngle) << "draw " << seed;
+  }
+  std::printf("  mean over %d draws: jumps %.4f (last step) vs %.4f (one voxel), in dilated mask %.4f\n", draws,
+    oldJumps, newJumps, newIn);
+  // The mechanism is real on this field (else the test would not test the option).
+  EXPECT_GT(oldJumps, 0.03);
+  EXPECT_GT(oldJumps, 1.5 * newJumps); // measured: 7.3% vs 4.2%
+}
+
 TEST(Tracking, NearestVsTrilinearOnNoisyPeaks) {
   // The reason the default is Trilinear: on noisy peaks it averages the per-voxel errors over
   // the 8 neighbours (RK stages add more samples), where Nearest copies each voxel's error.
@@ -552,6 +640,7 @@ TEST(Tracking, TightlyCurvedTorusBundle) {
       be::TrackingParams p;
       p.maxLength = 2 * kPi * Rc * 1.5;
       p.peakAngle = pa;
+
       const be::Tracker tracker(f.view(), p);
       be::TrackingStats st;
       const auto seeds = be::seedsInSphere(g, { Rc, 0, 0 }, 3, 8, 4);
@@ -807,6 +896,19 @@ TEST(TrackingStop, MultipleFiberVoxelsFollowTheIncomingDirection) {
 }
 
 // ---- bad input ----------------------------------------------------------------------------
+
+TEST(TrackingBadInput, ReferenceLengthIsChecked) {
+  const Field f = xField();
+  for (double bad : { std::nan(""), 1e300, 400.0 }) {
+    be::TrackingParams p;
+    p.referenceLength = bad;
+    const std::string e = errorOf([&] { be::Tracker t(f.view(), p); });
+    EXPECT_NE(e.find("referenceLength"), std::string::npos) << bad << ": " << e;
+  }
+  be::TrackingParams p;
+  p.referenceLength = 0.1; // shorter than a step: the last step is the reference
+  EXPECT_NO_THROW(be::Tracker(f.view(), p));
+}
 
 TEST(TrackingBadInput, ClearMessages) {
   const Field f = xField();

@@ -205,6 +205,9 @@ void TrackingParams::validate() const {
   require(maxLength / stepSize <= 1e8,
     "TrackingParams: maxLength / stepSize = " + num(maxLength / stepSize) + " steps per fiber is too many (at most 1e8)");
   require(std::isfinite(gfaThreshold), "TrackingParams.gfaThreshold must be finite, got " + num(gfaThreshold));
+  require(!std::isnan(referenceLength) && referenceLength <= maxLength && referenceLength < 1e30,
+    "TrackingParams.referenceLength must be negative (one voxel), 0 (the last step) or a length in mm up to "
+    "maxLength, got " + num(referenceLength));
 }
 
 void FiberResult::clear() {
@@ -234,6 +237,11 @@ Tracker::Tracker(const PeakField& field, const TrackingParams& params) : field_(
   cosMaxAngle_ = std::cos(params_.maxAngle * kPi / 180.0);
   cosPeakAngle_ = std::cos(std::min(params_.peakAngle, params_.maxAngle) * kPi / 180.0);
   maxSteps_ = size_t(std::floor(params_.maxLength / params_.stepSize + 1e-9));
+  {
+    const auto& sp = field_.grid.spacing;
+    const double ref = params_.referenceLength < 0 ? std::min(sp[0], std::min(sp[1], sp[2])) : params_.referenceLength;
+    referenceSteps_ = size_t(std::lround(ref / params_.stepSize));
+  }
 
   const size_t nv = field_.grid.numVoxels();
   size_t nanVoxels = 0, peakVoxels = 0;
@@ -471,22 +479,47 @@ void Tracker::trackHalf(Vec3 x, Vec3 dir, size_t maxSteps, std::vector<Vec3>& pt
   auto fail = [&](Dir d) {
     why = d == Dir::Outside ? StopReason::LeftVolume : d == Dir::Angle ? StopReason::MaxAngle : StopReason::NoDirection;
   };
+  const size_t nRef = referenceSteps_;
+  const Vec3 start = x;
   for (size_t step = 0; step < maxSteps; ++step) {
     Vec3 k1{}, k2{}, next{};
-    Dir d = direction(x, prev, k1);
+    // Reference for the peak choice: the chord over the last nRef steps (all stages), or the
+    // last step / previous stage (nRef == 0, or the fiber still shorter than that).
+    Vec3 ref = prev;
+    if (nRef > 0 && pts.size() >= nRef) {
+      const Vec3& b = pts.size() == nRef ? start : pts[pts.size() - nRef - 1];
+      const Vec3 c{ x[0] - b[0], x[1] - b[1], x[2] - b[2] };
+      const double l = std::sqrt(dot(c, c));
+      if (l > 1e-12 && std::isfinite(l))
+        ref = { c[0] / l, c[1] / l, c[2] / l };
+    }
+    const bool fixedRef = nRef > 0;
+    // With the chord as reference each stage takes two passes: the chord decides which
+    // population the fiber is in (not moved by single noisy voxels), then the peaks are chosen
+    // and tested again around that first estimate, so that the cone is centred on the local
+    // field direction and follows real bends (the chord lags the tangent by half the turn
+    // over referenceLength).
+    auto stage = [&](const Vec3& at, const Vec3& r, Vec3& out) {
+      if (!fixedRef)
+        return direction(at, r, out);
+      Vec3 first{};
+      const Dir d1 = direction(at, r, first);
+      return d1 == Dir::Ok ? direction(at, first, out) : d1;
+    };
+    Dir d = stage(x, ref, k1);
     if (d != Dir::Ok)
       return fail(d);
-    d = direction(add(x, k1, 0.5 * h), k1, k2);
+    d = stage(add(x, k1, 0.5 * h), fixedRef ? ref : k1, k2);
     if (d != Dir::Ok)
       return fail(d);
     if (params_.integrator == TrackingParams::RK2) {
       next = k2;
     } else {
       Vec3 k3{}, k4{};
-      d = direction(add(x, k2, 0.5 * h), k2, k3);
+      d = stage(add(x, k2, 0.5 * h), fixedRef ? ref : k2, k3);
       if (d != Dir::Ok)
         return fail(d);
-      d = direction(add(x, k3, h), k3, k4);
+      d = stage(add(x, k3, h), fixedRef ? ref : k3, k4);
       if (d != Dir::Ok)
         return fail(d);
       Vec3 s{};

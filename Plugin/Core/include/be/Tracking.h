@@ -95,6 +95,23 @@ struct TrackingParams {
   /// maxAngle for that point.
   double peakAngle = 15.0;
   bool peakAngleFallback = true;
+  /// mm. The reference direction against which each voxel's peak is chosen (closest) and the
+  /// peakAngle / maxAngle cones are tested: the fiber's own direction over the last
+  /// referenceLength of its path (the chord from the point that far back to the current
+  /// point), for every integrator stage. Each stage then takes a second pass with its first
+  /// result as the reference: the chord decides which population the fiber is in, the second
+  /// pass centres the cone on the local field direction so that it follows real bends (the
+  /// chord lags the tangent by half the turn over referenceLength). Negative (default): one
+  /// voxel, the smallest spacing, the scale the data resolve. 0 (or shorter than half a
+  /// step): one pass against the last step's direction for the first stage and the previous
+  /// stage's for the later ones (the behaviour before this option). Why: with the last step
+  /// as reference the cone moves with the fiber, so in a crossing a few noise-merged or
+  /// biased voxel peaks lying between the two populations can turn it by up to peakAngle per
+  /// step and hand it over to the other bundle within a few steps (measured with CSD at 45
+  /// degrees, SNR 20: a 3 -> 13 -> 18 -> 34 -> 41 degree turn over 3 mm); a chord over one
+  /// voxel is not moved by sub-voxel noise. Until the fiber is referenceLength long the last
+  /// step is the reference. The per-step maxAngle stop still compares consecutive steps.
+  double referenceLength = -1.0;
   double minLength = 10.0;      ///< mm; trackAll drops shorter fibers
   double maxLength = 300.0;     ///< mm, finite, both halves together
   double gfaThreshold = 0.1;    ///< stop where interpolated GFA < this (when GFA is given)
@@ -165,6 +182,7 @@ private:
   std::array<double, 9> toIndex_{}; ///< inverse of D*diag(spacing)
   double cosMaxAngle_ = 0, cosPeakAngle_ = 0;
   size_t maxSteps_ = 0;
+  size_t referenceSteps_ = 0; ///< referenceLength in steps (0: the last step is the reference)
   std::vector<float> wmDistance_;
   std::vector<uint8_t> wmMask_;
   std::vector<std::string> warnings_;
