@@ -46,6 +46,9 @@ ap.add_argument("--center", type=float, nargs=3, default=[-30.0, 0.0, 0.0])
 ap.add_argument("--radius", type=float, default=6.0)
 ap.add_argument("--threads", type=int, default=2)
 ap.add_argument("--runs", type=int, default=5)
+ap.add_argument("--compare-reference-length", type=float, default=None, metavar="MM",
+                help="also time ours with FiberTracking.ReferenceLength = MM (0: the last step as the peak "
+                     "reference, the behaviour before that option) in the same rounds, and print the ratio")
 args = ap.parse_args()
 
 from paraview.simple import *  # noqa: E402
@@ -128,8 +131,9 @@ trk = FiberTracking(Input=model, Seeds=seedsrc, Mask=mask, SeedType="Seeds input
 trk.UpdatePipeline()
 
 
-def run_ours(k):
+def run_ours(k, reference_length=-1.0):
     trk.MaxLength = MAXLEN - 1e-6 * ((k + 1) % 2)  # a new value: the filter re-executes, the model does not
+    trk.ReferenceLength = reference_length
     t0 = time.perf_counter()
     trk.UpdatePipeline()
     s = time.perf_counter() - t0
@@ -194,10 +198,12 @@ def run_dipy(nseeds, runs):
     return [tuple(float(v) for v in re.findall(r"=(\S+)", line)) for line in out.splitlines() if "seconds=" in line]
 
 
-ours, mrtrix = [], []
+ours, mrtrix, ours_ref = [], [], []
 for k in range(args.runs):  # interleaved rounds
     ours.append(run_ours(k))
     mrtrix.append(run_mrtrix(k + 1))
+    if args.compare_reference_length is not None:
+        ours_ref.append(run_ours(k + 1, args.compare_reference_length))
 nd = args.dipy_seeds or n
 dipy = run_dipy(nd, args.runs)
 
@@ -221,3 +227,7 @@ print("fibers/s ratio ours/MRtrix %.2f, ours/DIPY %.1f; seeds/s ratio ours/MRtri
     fo / fm, fo / fd, so / smr, so / sd))
 print("runs (s): ours %s; MRtrix %s; DIPY %s" % ([round(r[0], 3) for r in ours], [round(r[0], 3) for r in mrtrix],
                                                  [round(r[0], 3) for r in dipy]))
+if ours_ref:
+    fr, _ = summary("ours, ReferenceLength = %g" % args.compare_reference_length, ours_ref, n)
+    print("fibers/s ratio ours (default) / ours (ReferenceLength = %g) %.2f; runs (s) %s" % (
+        args.compare_reference_length, fo / fr, [round(r[0], 3) for r in ours_ref]))
