@@ -381,14 +381,12 @@ double Tracker::trilinear(const float* data, const Vec3& ijk) const {
   return s;
 }
 
-Tracker::Dir Tracker::direction(const Vec3& x, const Vec3& incoming, Vec3& out) const {
+Tracker::Dir Tracker::direction(const Vec3& x, const Vec3& incoming, Vec3& out, bool twoPass) const {
   const Vec3 ijk = mulM(toIndex_, { x[0] - field_.grid.origin[0], x[1] - field_.grid.origin[1], x[2] - field_.grid.origin[2] });
   if (!field_.grid.containsIndex(ijk))
     return Dir::Outside;
-  const float* cand[3];
-  // Picks the candidate of voxel v closest to ref; returns |cos| and the aligned unit vector.
-  auto closest = [&](size_t v, const Vec3& ref, Vec3& d) -> double {
-    const int n = candidates(v, cand);
+  // Picks the candidate (of n) closest to ref; returns |cos| and the aligned unit vector.
+  auto closest = [](const float* const* cand, int n, const Vec3& ref, Vec3& d) -> double {
     double best = -1;
     for (int q = 0; q < n; ++q) {
       const Vec3 p{ cand[q][0], cand[q][1], cand[q][2] };
@@ -402,51 +400,66 @@ Tracker::Dir Tracker::direction(const Vec3& x, const Vec3& incoming, Vec3& out) 
     }
     return best; // -1: no candidate
   };
-  // Peaks within peakAngle of the incoming direction are preferred; only where none is
-  // (sharp bends, strong noise) the cone widens to maxAngle.
+  // Peaks within peakAngle of the reference are preferred; only where none is (sharp bends,
+  // strong noise) the cone widens to maxAngle. With twoPass the choice is made again with the
+  // first result as the reference, on the same voxels' candidates.
   const double cosWide = params_.peakAngleFallback ? cosMaxAngle_ : cosPeakAngle_;
   if (params_.interpolation == TrackingParams::Nearest) {
     size_t v = 0;
     nearestVoxel(ijk, v);
-    Vec3 d{};
-    const double c = closest(v, incoming, d);
-    if (c < 0)
-      return Dir::None;
-    if (c < cosPeakAngle_ && c < cosWide)
-      return Dir::Angle;
-    out = d;
+    const float* cand[3];
+    const int n = candidates(v, cand);
+    Vec3 ref = incoming;
+    for (int pass = 0; pass < (twoPass ? 2 : 1); ++pass) {
+      Vec3 d{};
+      const double c = closest(cand, n, ref, d);
+      if (c < 0)
+        return Dir::None;
+      if (c < cosPeakAngle_ && c < cosWide)
+        return Dir::Angle;
+      ref = d;
+    }
+    out = ref;
     return Dir::Ok;
   }
   Corners cn;
   corners(field_.grid, ijk, cn);
-  Vec3 dirs[8];
-  double cosines[8];
+  const float* cand[8][3];
+  int ncand[8];
   for (int m = 0; m < 8; ++m)
-    cosines[m] = cn.w[m] > 0 ? closest(cn.v[m], incoming, dirs[m]) : -1.0;
-  Vec3 sum{ 0, 0, 0 };
-  double wsum = 0;
-  bool rejected = false;
-  for (int pass = 0; pass < 2 && wsum == 0; ++pass) {
-    const double limit = pass == 0 ? cosPeakAngle_ : cosWide;
-    if (pass == 1 && !(limit < cosPeakAngle_))
-      break;
-    for (int m = 0; m < 8; ++m) {
-      if (cosines[m] < 0)
-        continue;
-      if (cosines[m] < limit) {
-        rejected = true;
-        continue;
+    ncand[m] = cn.w[m] > 0 ? candidates(cn.v[m], cand[m]) : -1;
+  Vec3 ref = incoming;
+  for (int round = 0; round < (twoPass ? 2 : 1); ++round) {
+    Vec3 dirs[8];
+    double cosines[8];
+    for (int m = 0; m < 8; ++m)
+      cosines[m] = ncand[m] >= 0 ? closest(cand[m], ncand[m], ref, dirs[m]) : -1.0;
+    Vec3 sum{ 0, 0, 0 };
+    double wsum = 0;
+    bool rejected = false;
+    for (int pass = 0; pass < 2 && wsum == 0; ++pass) {
+      const double limit = pass == 0 ? cosPeakAngle_ : cosWide;
+      if (pass == 1 && !(limit < cosPeakAngle_))
+        break;
+      for (int m = 0; m < 8; ++m) {
+        if (cosines[m] < 0)
+          continue;
+        if (cosines[m] < limit) {
+          rejected = true;
+          continue;
+        }
+        sum = add(sum, dirs[m], cn.w[m]);
+        wsum += cn.w[m];
       }
-      sum = add(sum, dirs[m], cn.w[m]);
-      wsum += cn.w[m];
     }
+    if (wsum == 0)
+      return rejected ? Dir::Angle : Dir::None;
+    const double len = std::sqrt(dot(sum, sum));
+    if (!(len > 1e-12) || !std::isfinite(len))
+      return Dir::None;
+    ref = { sum[0] / len, sum[1] / len, sum[2] / len };
   }
-  if (wsum == 0)
-    return rejected ? Dir::Angle : Dir::None;
-  const double len = std::sqrt(dot(sum, sum));
-  if (!(len > 1e-12) || !std::isfinite(len))
-    return Dir::None;
-  out = { sum[0] / len, sum[1] / len, sum[2] / len };
+  out = ref;
   return Dir::Ok;
 }
 
@@ -499,13 +512,7 @@ void Tracker::trackHalf(Vec3 x, Vec3 dir, size_t maxSteps, std::vector<Vec3>& pt
     // and tested again around that first estimate, so that the cone is centred on the local
     // field direction and follows real bends (the chord lags the tangent by half the turn
     // over referenceLength).
-    auto stage = [&](const Vec3& at, const Vec3& r, Vec3& out) {
-      if (!fixedRef)
-        return direction(at, r, out);
-      Vec3 first{};
-      const Dir d1 = direction(at, r, first);
-      return d1 == Dir::Ok ? direction(at, first, out) : d1;
-    };
+    auto stage = [&](const Vec3& at, const Vec3& r, Vec3& out) { return direction(at, r, out, fixedRef); };
     Dir d = stage(x, ref, k1);
     if (d != Dir::Ok)
       return fail(d);

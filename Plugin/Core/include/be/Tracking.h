@@ -170,7 +170,8 @@ public:
 
 private:
   enum class Dir { Ok, None, Angle, Outside };
-  Dir direction(const Vec3& x, const Vec3& incoming, Vec3& out) const;
+  /// twoPass: choose again with the first result as the reference (same voxels, same candidates).
+  Dir direction(const Vec3& x, const Vec3& incoming, Vec3& out, bool twoPass = false) const;
   int candidates(size_t v, const float* out[3]) const;
   bool pointStop(const Vec3& x, StopReason& why) const;
   void trackHalf(Vec3 x, Vec3 dir, size_t maxSteps, std::vector<Vec3>& pts, StopReason& why) const;
