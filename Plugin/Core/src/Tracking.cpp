@@ -205,6 +205,9 @@ void TrackingParams::validate() const {
   require(maxLength / stepSize <= 1e8,
     "TrackingParams: maxLength / stepSize = " + num(maxLength / stepSize) + " steps per fiber is too many (at most 1e8)");
   require(std::isfinite(gfaThreshold), "TrackingParams.gfaThreshold must be finite, got " + num(gfaThreshold));
+  require(!std::isnan(referenceLength) && referenceLength <= maxLength && referenceLength < 1e30,
+    "TrackingParams.referenceLength must be negative (one voxel), 0 (the last step) or a length in mm up to "
+    "maxLength, got " + num(referenceLength));
 }
 
 void FiberResult::clear() {
@@ -234,6 +237,11 @@ Tracker::Tracker(const PeakField& field, const TrackingParams& params) : field_(
   cosMaxAngle_ = std::cos(params_.maxAngle * kPi / 180.0);
   cosPeakAngle_ = std::cos(std::min(params_.peakAngle, params_.maxAngle) * kPi / 180.0);
   maxSteps_ = size_t(std::floor(params_.maxLength / params_.stepSize + 1e-9));
+  {
+    const auto& sp = field_.grid.spacing;
+    const double ref = params_.referenceLength < 0 ? std::min(sp[0], std::min(sp[1], sp[2])) : params_.referenceLength;
+    referenceSteps_ = size_t(std::lround(ref / params_.stepSize));
+  }
 
   const size_t nv = field_.grid.numVoxels();
   size_t nanVoxels = 0, peakVoxels = 0;
@@ -373,14 +381,12 @@ double Tracker::trilinear(const float* data, const Vec3& ijk) const {
   return s;
 }
 
-Tracker::Dir Tracker::direction(const Vec3& x, const Vec3& incoming, Vec3& out) const {
+Tracker::Dir Tracker::direction(const Vec3& x, const Vec3& incoming, Vec3& out, bool twoPass) const {
   const Vec3 ijk = mulM(toIndex_, { x[0] - field_.grid.origin[0], x[1] - field_.grid.origin[1], x[2] - field_.grid.origin[2] });
   if (!field_.grid.containsIndex(ijk))
     return Dir::Outside;
-  const float* cand[3];
-  // Picks the candidate of voxel v closest to ref; returns |cos| and the aligned unit vector.
-  auto closest = [&](size_t v, const Vec3& ref, Vec3& d) -> double {
-    const int n = candidates(v, cand);
+  // Picks the candidate (of n) closest to ref; returns |cos| and the aligned unit vector.
+  auto closest = [](const float* const* cand, int n, const Vec3& ref, Vec3& d) -> double {
     double best = -1;
     for (int q = 0; q < n; ++q) {
       const Vec3 p{ cand[q][0], cand[q][1], cand[q][2] };
@@ -394,51 +400,66 @@ Tracker::Dir Tracker::direction(const Vec3& x, const Vec3& incoming, Vec3& out) 
     }
     return best; // -1: no candidate
   };
-  // Peaks within peakAngle of the incoming direction are preferred; only where none is
-  // (sharp bends, strong noise) the cone widens to maxAngle.
+  // Peaks within peakAngle of the reference are preferred; only where none is (sharp bends,
+  // strong noise) the cone widens to maxAngle. With twoPass the choice is made again with the
+  // first result as the reference, on the same voxels' candidates.
   const double cosWide = params_.peakAngleFallback ? cosMaxAngle_ : cosPeakAngle_;
   if (params_.interpolation == TrackingParams::Nearest) {
     size_t v = 0;
     nearestVoxel(ijk, v);
-    Vec3 d{};
-    const double c = closest(v, incoming, d);
-    if (c < 0)
-      return Dir::None;
-    if (c < cosPeakAngle_ && c < cosWide)
-      return Dir::Angle;
-    out = d;
+    const float* cand[3];
+    const int n = candidates(v, cand);
+    Vec3 ref = incoming;
+    for (int pass = 0; pass < (twoPass ? 2 : 1); ++pass) {
+      Vec3 d{};
+      const double c = closest(cand, n, ref, d);
+      if (c < 0)
+        return Dir::None;
+      if (c < cosPeakAngle_ && c < cosWide)
+        return Dir::Angle;
+      ref = d;
+    }
+    out = ref;
     return Dir::Ok;
   }
   Corners cn;
   corners(field_.grid, ijk, cn);
-  Vec3 dirs[8];
-  double cosines[8];
+  const float* cand[8][3];
+  int ncand[8];
   for (int m = 0; m < 8; ++m)
-    cosines[m] = cn.w[m] > 0 ? closest(cn.v[m], incoming, dirs[m]) : -1.0;
-  Vec3 sum{ 0, 0, 0 };
-  double wsum = 0;
-  bool rejected = false;
-  for (int pass = 0; pass < 2 && wsum == 0; ++pass) {
-    const double limit = pass == 0 ? cosPeakAngle_ : cosWide;
-    if (pass == 1 && !(limit < cosPeakAngle_))
-      break;
-    for (int m = 0; m < 8; ++m) {
-      if (cosines[m] < 0)
-        continue;
-      if (cosines[m] < limit) {
-        rejected = true;
-        continue;
+    ncand[m] = cn.w[m] > 0 ? candidates(cn.v[m], cand[m]) : -1;
+  Vec3 ref = incoming;
+  for (int round = 0; round < (twoPass ? 2 : 1); ++round) {
+    Vec3 dirs[8];
+    double cosines[8];
+    for (int m = 0; m < 8; ++m)
+      cosines[m] = ncand[m] >= 0 ? closest(cand[m], ncand[m], ref, dirs[m]) : -1.0;
+    Vec3 sum{ 0, 0, 0 };
+    double wsum = 0;
+    bool rejected = false;
+    for (int pass = 0; pass < 2 && wsum == 0; ++pass) {
+      const double limit = pass == 0 ? cosPeakAngle_ : cosWide;
+      if (pass == 1 && !(limit < cosPeakAngle_))
+        break;
+      for (int m = 0; m < 8; ++m) {
+        if (cosines[m] < 0)
+          continue;
+        if (cosines[m] < limit) {
+          rejected = true;
+          continue;
+        }
+        sum = add(sum, dirs[m], cn.w[m]);
+        wsum += cn.w[m];
       }
-      sum = add(sum, dirs[m], cn.w[m]);
-      wsum += cn.w[m];
     }
+    if (wsum == 0)
+      return rejected ? Dir::Angle : Dir::None;
+    const double len = std::sqrt(dot(sum, sum));
+    if (!(len > 1e-12) || !std::isfinite(len))
+      return Dir::None;
+    ref = { sum[0] / len, sum[1] / len, sum[2] / len };
   }
-  if (wsum == 0)
-    return rejected ? Dir::Angle : Dir::None;
-  const double len = std::sqrt(dot(sum, sum));
-  if (!(len > 1e-12) || !std::isfinite(len))
-    return Dir::None;
-  out = { sum[0] / len, sum[1] / len, sum[2] / len };
+  out = ref;
   return Dir::Ok;
 }
 
@@ -471,22 +492,41 @@ void Tracker::trackHalf(Vec3 x, Vec3 dir, size_t maxSteps, std::vector<Vec3>& pt
   auto fail = [&](Dir d) {
     why = d == Dir::Outside ? StopReason::LeftVolume : d == Dir::Angle ? StopReason::MaxAngle : StopReason::NoDirection;
   };
+  const size_t nRef = referenceSteps_;
+  const Vec3 start = x;
   for (size_t step = 0; step < maxSteps; ++step) {
     Vec3 k1{}, k2{}, next{};
-    Dir d = direction(x, prev, k1);
+    // Reference for the peak choice: the chord over the last nRef steps (all stages), or the
+    // last step / previous stage (nRef == 0, or the fiber still shorter than that).
+    Vec3 ref = prev;
+    if (nRef > 0 && pts.size() >= nRef) {
+      const Vec3& b = pts.size() == nRef ? start : pts[pts.size() - nRef - 1];
+      const Vec3 c{ x[0] - b[0], x[1] - b[1], x[2] - b[2] };
+      const double l = std::sqrt(dot(c, c));
+      if (l > 1e-12 && std::isfinite(l))
+        ref = { c[0] / l, c[1] / l, c[2] / l };
+    }
+    const bool fixedRef = nRef > 0;
+    // With the chord as reference each stage takes two passes: the chord decides which
+    // population the fiber is in (not moved by single noisy voxels), then the peaks are chosen
+    // and tested again around that first estimate, so that the cone is centred on the local
+    // field direction and follows real bends (the chord lags the tangent by half the turn
+    // over referenceLength).
+    auto stage = [&](const Vec3& at, const Vec3& r, Vec3& out) { return direction(at, r, out, fixedRef); };
+    Dir d = stage(x, ref, k1);
     if (d != Dir::Ok)
       return fail(d);
-    d = direction(add(x, k1, 0.5 * h), k1, k2);
+    d = stage(add(x, k1, 0.5 * h), fixedRef ? ref : k1, k2);
     if (d != Dir::Ok)
       return fail(d);
     if (params_.integrator == TrackingParams::RK2) {
       next = k2;
     } else {
       Vec3 k3{}, k4{};
-      d = direction(add(x, k2, 0.5 * h), k2, k3);
+      d = stage(add(x, k2, 0.5 * h), fixedRef ? ref : k2, k3);
       if (d != Dir::Ok)
         return fail(d);
-      d = direction(add(x, k3, h), k3, k4);
+      d = stage(add(x, k3, h), fixedRef ? ref : k3, k4);
       if (d != Dir::Ok)
         return fail(d);
       Vec3 s{};
