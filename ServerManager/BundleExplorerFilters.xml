@@ -127,6 +127,18 @@
         <IntRangeDomain name="range" min="1" max="3"/>
         <Documentation>At most this many peaks per voxel (default 3).</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="PeakOverlapFit" command="SetPeakOverlapFit" number_of_elements="1"
+                         default_values="1">
+        <BooleanDomain name="bool"/>
+        <Hints><PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Model" value="2"/></Hints>
+        <Documentation>CSD only: where two or three peaks are found, fit the FOD as a sum of
+          single-fibre kernels (this model's FOD of the response itself) by weighted least
+          squares on the sphere, started from the maxima, and report the fitted directions.
+          Overlapping lobes pull the maxima of a crossing towards each other (about 1 degree at
+          45 degrees without noise); the fit removes that pull. The maxima are kept where the fit
+          does not describe separate populations (a weight below 0.1 of the largest, directions
+          closer than MinSeparationAngle, or one moved more than 10 degrees). Default on.</Documentation>
+      </IntVectorProperty>
       <DoubleVectorProperty name="ISMIGFAThreshold" command="SetISMIGFAThreshold"
                             number_of_elements="1" default_values="0.35">
         <DoubleRangeDomain name="range" min="0.001" max="1"/>
@@ -160,6 +172,7 @@
         <Property name="MinSeparationAngle"/>
         <Property name="RelativePeakThreshold"/>
         <Property name="MaxPeaks"/>
+        <Property name="PeakOverlapFit"/>
         <Property name="SphereSubdivisions"/>
       </PropertyGroup>
       <PropertyGroup label="ISMI">

@@ -31,6 +31,7 @@ add_executable(beUnitTests
   Unit/TestSphericalHarmonics.cpp
   Unit/TestHARDIModel.cpp
   Unit/TestCSD.cpp
+  Unit/TestPeakFit.cpp
   Unit/TestTracking.cpp
   Unit/TestMifFormat.cpp
 )

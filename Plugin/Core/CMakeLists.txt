@@ -11,6 +11,7 @@ add_library(beCore STATIC
   src/SphereMesh.cpp
   src/HARDIModel.cpp
   src/HARDIModelCSD.cpp
+  src/PeakFit.cpp
   src/SingleFiberResponse.cpp
   src/Tracking.cpp
   src/DistanceTransform.cpp

@@ -102,6 +102,7 @@ int vtkBEHARDIModel::RequestData(
   params.minSeparationAngle = this->MinSeparationAngle;
   params.relativePeakThreshold = this->RelativePeakThreshold;
   params.maxPeaks = this->MaxPeaks;
+  params.peakOverlapFit = this->PeakOverlapFit;
   params.ismiGFAThreshold = this->ISMIGFAThreshold;
   params.ismiMultipleRatio = this->ISMIMultipleRatio;
   params.sphereSubdivisions = this->SphereSubdivisions;
@@ -363,6 +364,7 @@ void vtkBEHARDIModel::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "MinSeparationAngle: " << this->MinSeparationAngle << "\n";
   os << indent << "RelativePeakThreshold: " << this->RelativePeakThreshold << "\n";
   os << indent << "MaxPeaks: " << this->MaxPeaks << "\n";
+  os << indent << "PeakOverlapFit: " << this->PeakOverlapFit << "\n";
   os << indent << "ISMIGFAThreshold: " << this->ISMIGFAThreshold << "\n";
   os << indent << "ISMIMultipleRatio: " << this->ISMIMultipleRatio << "\n";
   os << indent << "SphereSubdivisions: " << this->SphereSubdivisions << "\n";

@@ -76,6 +76,11 @@ public:
   /// At most this many peaks per voxel (1..3). Default 3.
   vtkSetClampMacro(MaxPeaks, int, 1, 3);
   vtkGetMacro(MaxPeaks, int);
+  /// CSD: correct the directions of two or three peaks for the overlap of their lobes (a sum
+  /// of single-fibre kernels fitted to the FOD, be/PeakFit.h). Default on.
+  vtkSetMacro(PeakOverlapFit, bool);
+  vtkGetMacro(PeakOverlapFit, bool);
+  vtkBooleanMacro(PeakOverlapFit, bool);
   /// ISMI: GFA below this is isotropic. Default 0.35 (between the phantom's noise-only
   /// background and its fiber voxels at b=3000; lower it for b~1000 data).
   vtkSetClampMacro(ISMIGFAThreshold, double, 1e-6, 1.0);
@@ -105,6 +110,7 @@ protected:
   double MinSeparationAngle = 25.0;
   double RelativePeakThreshold = 0.5;
   int MaxPeaks = 3;
+  bool PeakOverlapFit = true;
   double ISMIGFAThreshold = 0.35;
   double ISMIMultipleRatio = 0.6;
   int SphereSubdivisions = 4;

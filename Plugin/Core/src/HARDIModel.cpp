@@ -324,6 +324,8 @@ HARDIModel::HARDIModel(const HARDIModelParams& params, const std::vector<double>
     setUpCSD(dirs);
   }
   setUpSphere(std::move(sphere));
+  if (params_.csd && params_.peakOverlapFit)
+    setUpPeakFit(dirs);
 }
 
 // ---- per voxel ----------------------------------------------------------------------------
@@ -740,6 +742,29 @@ void HARDIModel::analyse(Workspace& ws, VoxelResult& out, double gfaOverride) co
       }
     while (count > 1 && vals[count - 1] - m < rel * (vals[0] - m))
       --count;
+    // Step 4': with two or more lobes, directions of a sum of single-fibre kernels fitted to
+    // the FOD (be/PeakFit.h), which removes the pull of overlapping lobes on the maxima; the
+    // maxima are kept where the fit is refused. Values: the FOD at the fitted directions.
+    if (count >= 2 && !peakFit_.empty()) {
+      double fitted[VoxelResult::kMaxPeaks][3];
+      for (int q = 0; q < count; ++q)
+        for (int d = 0; d < 3; ++d)
+          fitted[q][d] = dirs[q][d];
+      if (peakFit_.fit(coeff, count, fitted)) {
+        for (int q = 0; q < count; ++q) {
+          canonicalAxis(fitted[q]);
+          for (int d = 0; d < 3; ++d)
+            dirs[q][d] = fitted[q][d];
+          vals[q] = evaluate(coeff, dirs[q]);
+        }
+        for (int a = 1; a < count; ++a)
+          for (int b = a; b > 0 && vals[b] > vals[b - 1]; --b) {
+            std::swap(vals[b], vals[b - 1]);
+            for (int d = 0; d < 3; ++d)
+              std::swap(dirs[b][d], dirs[b - 1][d]);
+          }
+      }
+    }
     out.peakCount = uint8_t(count);
     for (int q = 0; q < count; ++q) {
       for (int d = 0; d < 3; ++d)

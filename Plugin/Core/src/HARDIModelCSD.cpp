@@ -240,4 +240,64 @@ bool HARDIModel::deconvolve(Workspace& ws) const {
   return x.allFinite();
 }
 
+void HARDIModel::setUpPeakFit(const std::vector<std::array<double, 3>>& shellDirs) {
+  // The kernel of step 4': this model's FOD of a single fibre, i.e. the deconvolution (with the
+  // constraint and regularisation of every voxel) of the noise-free response signal
+  // E(g) = sum_l r_l Y_l0(g . d), projected on the zonal functions around d,
+  //   a_l = 4 pi / (2l+1) sum_m f_lm Y_lm(d)   (f_lm = a_l Y_lm(d) for a zonal kernel),
+  // averaged over axes d spread over the hemisphere (the shell's sampling makes the FOD of one
+  // axis slightly non-zonal).
+  const int L = params_.shOrder;
+  const size_t c = size_t(numCoeff_), bands = size_t(L / 2 + 1);
+  const std::vector<double>& r = params_.csdResponse;
+  Workspace ws(*this);
+  std::vector<double> kernel(bands, 0.0), y(c);
+  const std::vector<std::array<double, 3>> axes = hemisphereDirections(15);
+  int used = 0;
+  for (const auto& d : axes) {
+    for (size_t k = 0; k < shellDirs.size(); ++k) {
+      const double t = shellDirs[k][0] * d[0] + shellDirs[k][1] * d[1] + shellDirs[k][2] * d[2];
+      double p0 = 1.0, p1 = t, e = r[0] / std::sqrt(4 * kPi);
+      for (int l = 2; l <= L; ++l) {
+        const double p2 = ((2.0 * l - 1.0) * t * p1 - (l - 1.0) * p0) / double(l);
+        p0 = p1;
+        p1 = p2;
+        if (l % 2 == 0)
+          e += r[size_t(l / 2)] * std::sqrt((2.0 * l + 1.0) / (4 * kPi)) * p1;
+      }
+      ws.y_[k] = e;
+    }
+    if (!deconvolve(ws))
+      continue;
+    const double u[3] = { d[0], d[1], d[2] };
+    shEvaluateMRtrix(L, u, y.data());
+    for (int l = 0; l <= L; l += 2) {
+      double sum = 0;
+      for (int m = -l; m <= l; ++m) {
+        const size_t j = size_t(l * (l + 1) / 2 + m);
+        sum += ws.coeff_[j] * y[j];
+      }
+      kernel[size_t(l / 2)] += 4 * kPi / (2.0 * l + 1.0) * sum;
+    }
+    ++used;
+  }
+  if (used == 0)
+    throw std::invalid_argument("HARDIModel: the CSD of the response itself failed (peakOverlapFit)");
+  for (double& a : kernel)
+    a /= double(used);
+  // Band weights omega_l = |k_l / k_0| (k_l = sqrt(4 pi/(2l+1)) r_l, the response's
+  // Funk-Hecke eigenvalues): deconvolution amplifies the noise of band l by 1/k_l, so the
+  // high bands of a FOD are its noisiest; the signal-space least squares (omega = k^2) would
+  // trust them least, the FOD's L2 distance (omega = 1) as much as the low ones. Between the
+  // two: on noisy two-tensor crossings (Testing/Unit/TestPeakFit.cpp, SNR 20-30, 45-90
+  // degrees) omega = k lowered the mean peak error in every case, omega = 1 did not at 90
+  // degrees and omega = k^2 did not at 45 degrees, SNR 20.
+  std::vector<double> omega(bands);
+  for (int l = 0; l <= L; l += 2)
+    omega[size_t(l / 2)] = std::abs(std::sqrt(4.0 * kPi / (2.0 * l + 1.0)) * r[size_t(l / 2)] / r[0]);
+  PeakFitParams fp;
+  fp.minSeparationAngle = std::max(1.0, std::min(89.0, params_.minSeparationAngle));
+  peakFit_ = KernelPeakFit(L, kernel, omega, fp);
+}
+
 } // namespace be

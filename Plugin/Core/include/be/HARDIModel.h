@@ -49,6 +49,14 @@
 //      peak_directions). Directions are unit axes with z > 0 (or z == 0 and y > 0, ...), in the
 //      frame of the gradient directions; values are the ODF there. An ODF whose range over the
 //      vertices is below 1e-6 of its magnitude (an isotropic voxel without noise) has no peaks.
+//   4'. Overlap correction (CSD with a gradient table and peakOverlapFit): where two or three
+//      peaks are kept, the FOD is fitted as a sum of that many single-fibre kernels, weighted
+//      least squares over the coefficients started from the maxima (be/PeakFit.h), and the
+//      fitted directions replace the maxima (values: the FOD there, sorted again), unless the fit
+//      is refused (a weight below 0.1 of the largest, directions closer than
+//      minSeparationAngle, one moved by more than 10 degrees). The kernel is this model's own
+//      FOD of the noise-free response signal (the same deconvolution), its zonal part averaged
+//      over 15 axes; band weights |k_l / k_0| (see setUpPeakFit). One-peak voxels are untouched.
 //   5. ISMI, defined below: 0 isotropic, 1 single, 2 multiple fibre population.
 //
 // ISMI definition. With ratio r = (v2 - m) / (v1 - m) of the second to the first kept peak
@@ -74,6 +82,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "be/PeakFit.h"
 #include "be/SphereMesh.h"
 
 namespace be {
@@ -112,6 +121,9 @@ struct HARDIModelParams {
   double relativePeakThreshold = 0.5;  ///< in [0, 1]
   int maxPeaks = 3;                    ///< 1..3
   bool refinePeaks = true;             ///< false: peaks are sphere vertices, as DIPY (up to float rounding)
+  /// CSD with a gradient table: with two or more peaks, correct their directions for the
+  /// overlap of the lobes (step 4'; be/PeakFit.h). Ignored by CSA/Q-ball and SH-only models.
+  bool peakOverlapFit = true;
 
   /// GFA below this: isotropic (class 0); in (0, 1]. Depends on b-value and SNR (noise alone
   /// gives a CSA GFA of ~0.2 at b = 3000, SNR 30, ~0.37 at SNR 10): 0.35 lies between the
@@ -193,6 +205,8 @@ public:
   const std::vector<int>& b0Volumes() const { return b0_; }
   const std::vector<double>& bValues() const { return bvalues_; }                    ///< per volume
   const std::vector<std::array<double, 3>>& directions() const { return directions_; } ///< per volume, unit (b0: as given)
+  /// The single-fibre FOD kernel of step 4' (empty unless CSD with peakOverlapFit).
+  const KernelPeakFit& peakFit() const { return peakFit_; }
 
 private:
   template <typename T> void fitImpl(const T* signal, Workspace& ws, VoxelResult& out) const;
@@ -203,6 +217,7 @@ private:
   void setUpSphere(SphereMesh sphere);
   void setUpCSD(const std::vector<std::array<double, 3>>& shellDirs);
   bool deconvolve(Workspace& ws) const;
+  void setUpPeakFit(const std::vector<std::array<double, 3>>& shellDirs);
 
   HARDIModelParams params_;
   int numCoeff_ = 0;
@@ -227,6 +242,7 @@ private:
   std::vector<double> legA_, legB_, legMM_, legM1_; ///< Legendre recurrence coefficients
   double cosSeparation_ = 0;
   double refineStep_ = 0;        ///< largest Newton step, radians
+  KernelPeakFit peakFit_;        ///< step 4' (CSD with peakOverlapFit)
 };
 
 } // namespace be
