@@ -3,11 +3,12 @@
 // Testing/Benchmarks/bench_hardi.py, which times DIPY on the same data.
 //
 //   bench_hardi [--dims NX NY NZ] [--directions N] [--snr S] [--threads T] [--runs R]
-//               [--write DIR] [--sphere-subdivisions S] [--model csa|csd]
+//               [--write DIR] [--sphere-subdivisions S] [--model csa|csd] [--no-peak-fit]
 //
 // --model csd: constrained spherical deconvolution (order 8) with the response estimated by
 // be::estimateResponse before the timed part (its own time is printed as response_seconds);
 // the timed part is then CSD fit + CSA GFA + peaks + ISMI. --write also saves response.txt.
+// --no-peak-fit: CSD without the overlap correction of the peaks (peakOverlapFit = false).
 //
 // --write DIR saves what DIPY needs (dims.txt, signal.f32, bvals.txt, bvecs.txt,
 // sphere_vertices/edges/faces.txt) and this library's GFA and peak count for a cross-check.
@@ -56,7 +57,7 @@ int main(int argc, char** argv) {
   p.snr = 30;
   p.bundleRadius = 30; // bundles over a good part of the volume, not mostly background
   int threads = 2, runs = 3, subdivisions = be::HARDIModelParams{}.sphereSubdivisions;
-  bool csd = false;
+  bool csd = false, peakFit = true;
   std::string writeDir;
   for (int i = 1; i < argc; ++i) {
     auto need = [&](int n) {
@@ -87,6 +88,8 @@ int main(int argc, char** argv) {
     } else if (!std::strcmp(argv[i], "--model")) {
       need(1);
       csd = !std::strcmp(argv[++i], "csd");
+    } else if (!std::strcmp(argv[i], "--no-peak-fit")) {
+      peakFit = false;
     } else if (!std::strcmp(argv[i], "--write")) {
       need(1);
       writeDir = argv[++i];
@@ -108,6 +111,7 @@ int main(int argc, char** argv) {
       mp.csdResponse = be::estimateResponse(shell, d.signal.data(), nv, nullptr, be::ResponseParams{}).coefficients;
       responseSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       mp.csd = true;
+      mp.peakOverlapFit = peakFit;
     }
 
     Output o;

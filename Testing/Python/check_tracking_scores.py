@@ -44,10 +44,17 @@ ap.add_argument("--snrs", type=float, nargs="+", default=[20, 30])
 ap.add_argument("--seeds", type=int, default=500)
 ap.add_argument("--radius", type=float, default=5.0)
 ap.add_argument("--sources", nargs="+", default=["phantom", "dipy"], choices=["phantom", "dipy"])
+ap.add_argument("--ours-only", action="store_true", help="skip MRtrix3 and DIPY")
+ap.add_argument("--sim-seed", type=int, default=None,
+                help="noise seed of the DIPY simulation (default: the crossing angle in degrees)")
+ap.add_argument("--compare-peak-fit", action="store_true",
+                help="add a row 'ours CSD, maxima': CSD with PeakOverlapFit off (the Newton-refined maxima)")
 ap.add_argument("--check", action="store_true",
                 help="exit 1 unless ours CSD traverses at least as often as SD_STREAM (-1%%), jumps <= 1%% and keeps "
                      ">= 99%% of its points in the dilated mask; exit 77 without MRtrix3 or DIPY (the ctest)")
 args = ap.parse_args()
+if args.check and args.ours_only:
+    ap.error("--check needs MRtrix3 and DIPY (not --ours-only)")
 import shutil  # noqa: E402
 if args.check and (not all(shutil.which(t) for t in ("tckgen", "dwi2fod", "dwi2response")) or subprocess.run(
         ["/usr/bin/python3", "-c", "import dipy, nibabel"], capture_output=True).returncode != 0):
@@ -236,7 +243,8 @@ for source, snr in [(a, b) for a in args.sources for b in args.snrs]:
             np.savez(P("sim_in.npz"), dims=np.array(dims), h=h, origin=origin, bvals=bvals, bvecs=bvecs,
                      fractions=vtk_to_numpy(pdat.GetArray("Fractions")),
                      directions=vtk_to_numpy(pdat.GetArray("TrueDirections")))
-            subprocess.run(["/usr/bin/python3", "-c", SIM_CHILD, work, str(snr), str(int(angle))], check=True)
+            subprocess.run(["/usr/bin/python3", "-c", SIM_CHILD, work, str(snr),
+                            str(int(angle) if args.sim_seed is None else args.sim_seed)], check=True)
             ph = DWIReader(FileNames=[P("sim.nii.gz")], BValuesFile=P("sim.bval"), BVectorsFile=P("sim.bvec"))
             gvecs = bvecs
             rimg, dwi, bvals, bvecs = dwi_arrays(ph)
@@ -254,13 +262,26 @@ for source, snr in [(a, b) for a in args.sources for b in args.snrs]:
         seedsrc = TrivialProducer()
         seedsrc.GetClientSideObject().SetOutput(spd)
         mask = PassArrays(Input=geo, PointDataArrays=["FiberCount"], CellDataArrays=[], FieldDataArrays=[])
-        for model_name in ("CSA", "CSD"):
-            model = HARDIModel(Input=ph, Model=model_name)
+        first = len(rows)
+        variants = [("CSA", "ours CSA", {}), ("CSD", "ours CSD", {})]
+        if args.compare_peak_fit:
+            variants.append(("CSD", "ours CSD, maxima", {"PeakOverlapFit": 0}))
+        for model_name, label, extra in variants:
+            model = HARDIModel(Input=ph, Model=model_name, **extra)
             trk = FiberTracking(Input=model, Seeds=seedsrc, Mask=mask, SeedType="Seeds input", StepSize=STEP,
                                 MaxAngle=ANGLE, MinLength=MINLEN, MaxLength=MAXLEN)
-            rows.append((tag, "ours %s" % model_name, score(fibers_of(trk), dims, h, origin, bundle, args.seeds)))
+            rows.append((tag, label, score(fibers_of(trk), dims, h, origin, bundle, args.seeds)))
             Delete(trk)
             Delete(model)
+        if args.ours_only:
+            for r in rows[first:]:
+                print("%-18s %-18s %s" % (r[0], r[1], r[2]), flush=True)
+            Delete(mask)
+            Delete(seedsrc)
+            if ph is not geo:
+                Delete(ph)
+            Delete(geo)
+            continue
 
         scheme = ["dw_scheme: %.9g,%.9g,%.9g,%g" % (g[0], g[1], g[2], b) for g, b in zip(bvecs, bvals)]
         write_mif(P("dwi.mif"), dwi, dwi.shape[1], dims, h, origin, scheme)
@@ -282,7 +303,7 @@ for source, snr in [(a, b) for a in args.sources for b in args.snrs]:
         z = np.load(P("dipy_out.npz"))
         rows.append((tag, "DIPY deterministic", score(from_offsets(z["pts"], z["off"]), dims, h, origin, bundle,
                                                        args.seeds)))
-        for r in rows[-4:]:
+        for r in rows[first:]:
             print("%-18s %-18s %s" % (r[0], r[1], r[2]), flush=True)
         Delete(mask)
         Delete(seedsrc)
