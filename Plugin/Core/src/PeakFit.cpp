@@ -77,9 +77,37 @@ bool smallSolve(double* a, int n, double* b) {
 
 } // namespace
 
+namespace {
+/// Recurrence coefficients of the orthonormal associated Legendre functions up to order 8
+/// (the same recurrences as SphericalHarmonics.cpp), tabulated once so that the per-voxel
+/// evaluation takes no square roots.
+struct LegendreTable {
+  double mm[9], m1[9], a[9][9], b[9][9];
+  LegendreTable() {
+    for (int m = 0; m <= 8; ++m) {
+      mm[m] = m > 0 ? -std::sqrt((2.0 * m + 1.0) / (2.0 * m)) : 1.0;
+      m1[m] = std::sqrt(2.0 * m + 3.0);
+      for (int l = 0; l <= 8; ++l) {
+        a[l][m] = b[l][m] = 0;
+        if (l >= m + 2) {
+          const double l2 = double(l) * l, m2 = double(m) * m, lm1 = double(l - 1) * (l - 1);
+          a[l][m] = std::sqrt((4.0 * l2 - 1.0) / (l2 - m2));
+          b[l][m] = std::sqrt((lm1 - m2) / (4.0 * lm1 - 1.0));
+        }
+      }
+    }
+  }
+};
+const LegendreTable& legendreTable() {
+  static const LegendreTable t;
+  return t;
+}
+} // namespace
+
 void shEvaluateMRtrix(int lmax, const double* u, double* out) {
-  // Orthonormal associated Legendre functions with the Condon-Shortley phase (the recurrences of
-  // SphericalHarmonics.cpp), cos/sin(m phi) by angle addition from x, y.
+  // Orthonormal associated Legendre functions with the Condon-Shortley phase, cos/sin(m phi)
+  // by angle addition from x, y.
+  const LegendreTable& t = legendreTable();
   const double x = u[2];
   const double rho = std::sqrt(u[0] * u[0] + u[1] * u[1]);
   const double cp = rho > 0 ? u[0] / rho : 1.0, sp = rho > 0 ? u[1] / rho : 0.0;
@@ -96,7 +124,7 @@ void shEvaluateMRtrix(int lmax, const double* u, double* out) {
   };
   for (int m = 0; m <= lmax; ++m) {
     if (m > 0) {
-      pmm *= -std::sqrt((2.0 * m + 1.0) / (2.0 * m)) * rho;
+      pmm *= t.mm[m] * rho;
       const double cn = cm * cp - sm * sp;
       sm = sm * cp + cm * sp;
       cm = cn;
@@ -106,14 +134,11 @@ void shEvaluateMRtrix(int lmax, const double* u, double* out) {
     if (m + 1 > lmax)
       break;
     double pPrev = pmm;
-    double pCur = std::sqrt(2.0 * m + 3.0) * x * pmm;
+    double pCur = t.m1[m] * x * pmm;
     if ((m + 1) % 2 == 0)
       put(m + 1, m, pCur);
     for (int l = m + 2; l <= lmax; ++l) {
-      const double l2 = double(l) * l, m2 = double(m) * m, lm1 = double(l - 1) * (l - 1);
-      const double a = std::sqrt((4.0 * l2 - 1.0) / (l2 - m2));
-      const double b = std::sqrt((lm1 - m2) / (4.0 * lm1 - 1.0));
-      const double pNext = a * (x * pCur - b * pPrev);
+      const double pNext = t.a[l][m] * (x * pCur - t.b[l][m] * pPrev);
       if (l % 2 == 0)
         put(l, m, pNext);
       pPrev = pCur;
@@ -299,7 +324,6 @@ bool KernelPeakFit::fit(const double* coeffs, int k, double (*dirs)[3], double* 
       const double rssNew = residual(yn, wn, rn);
       if (std::isfinite(rssNew) && rssNew <= rss) {
         accepted = true;
-        const double drop = rss - rssNew;
         rss = rssNew;
         for (int i = 0; i < k; ++i) {
           w[i] = wn[i];
@@ -311,14 +335,22 @@ bool KernelPeakFit::fit(const double* coeffs, int k, double (*dirs)[3], double* 
         for (int j = 0; j < C; ++j)
           r[j] = rn[j];
         mu = std::max(mu / 3, 1e-9);
-        if (drop <= 1e-14 * fnorm2 && stepAngle < 1e-7)
-          stepAngle = 0; // converged
       } else {
         mu *= 4;
       }
     }
-    if (!accepted || stepAngle < 1e-7)
+    // Converged once no direction moves by more than 1e-4 rad (0.006 degrees).
+    if (!accepted || stepAngle < 1e-4)
       break;
+    // A direction beyond maxMoveAngle from its start: the fit is refused (below), stop now.
+    bool far = false;
+    for (int i = 0; i < k && !far; ++i) {
+      double start[3] = { dirs[i][0], dirs[i][1], dirs[i][2] };
+      normalise3(start);
+      far = std::abs(dot3(start, d[i])) < cosMaxMove_;
+    }
+    if (far)
+      return false;
   }
   // Accept only a fit that describes k separate populations near the start.
   double wmax = 0;

@@ -32,7 +32,7 @@ struct PeakFitParams {
   double minSeparationAngle = 25.0; ///< degrees, (0, 90): fitted axes closer than this: refused
   double maxMoveAngle = 10.0;       ///< degrees, (0, 90]: a direction moving farther: refused
   double minWeightRatio = 0.1;      ///< [0, 1): a fitted weight below this share of the largest: refused
-  int maxIterations = 30;           ///< >= 1
+  int maxIterations = 20;           ///< >= 1
 };
 
 class KernelPeakFit {
