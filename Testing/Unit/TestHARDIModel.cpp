@@ -7,6 +7,8 @@
 #include "be/SphereMesh.h"
 #include "be/SphericalHarmonics.h"
 
+#include "DiffusionFixtures.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -21,38 +23,7 @@
 
 namespace {
 
-using V3 = std::array<double, 3>;
-constexpr double kPi = 3.14159265358979323846;
-
-double dot(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-V3 unit(const V3& a) {
-  const double n = std::sqrt(dot(a, a));
-  return { a[0] / n, a[1] / n, a[2] / n };
-}
-double axialAngleDeg(const V3& a, const V3& b) {
-  return std::acos(std::min(1.0, std::abs(dot(unit(a), unit(b))))) * 180 / kPi;
-}
-V3 peak(const be::VoxelResult& r, int k) {
-  return { r.peaks[size_t(3 * k)], r.peaks[size_t(3 * k + 1)], r.peaks[size_t(3 * k + 2)] };
-}
-
-/// One b0 plus n directions at b, as the phantom's gradient table.
-struct Acquisition {
-  std::vector<double> bvalues;
-  std::vector<V3> directions;
-};
-Acquisition acquisition(int n = 60, double b = 3000, int numB0 = 1) {
-  Acquisition a;
-  for (int i = 0; i < numB0; ++i) {
-    a.bvalues.push_back(0);
-    a.directions.push_back({ 0, 0, 0 });
-  }
-  for (const V3& g : be::hemisphereDirections(n)) {
-    a.bvalues.push_back(b);
-    a.directions.push_back(g);
-  }
-  return a;
-}
+using namespace dfix;
 
 /// Noise-free multi-tensor voxel (fibres of equal fraction; none: isotropic 0.8e-3).
 std::vector<float> voxel(const Acquisition& a, const std::vector<V3>& fibres) {
@@ -65,15 +36,6 @@ std::vector<float> voxel(const Acquisition& a, const std::vector<V3>& fibres) {
 }
 
 /// Direction at angle deg from a in the plane of a and b.
-V3 rotateTowards(const V3& a, const V3& b, double deg) {
-  const V3 ua = unit(a);
-  const double d = dot(ua, b);
-  const V3 perp = unit({ b[0] - d * ua[0], b[1] - d * ua[1], b[2] - d * ua[2] });
-  const double t = deg * kPi / 180;
-  return { std::cos(t) * ua[0] + std::sin(t) * perp[0], std::cos(t) * ua[1] + std::sin(t) * perp[1],
-    std::cos(t) * ua[2] + std::sin(t) * perp[2] };
-}
-
 bool bitwiseEqual(const be::VoxelResult& a, const be::VoxelResult& b) {
   return std::memcmp(a.sh.data(), b.sh.data(), sizeof(a.sh)) == 0 && std::memcmp(&a.gfa, &b.gfa, 4) == 0 &&
     std::memcmp(a.peaks.data(), b.peaks.data(), sizeof(a.peaks)) == 0 &&

@@ -4,6 +4,8 @@
 #include "be/HARDIModel.h"
 #include "be/SphericalHarmonics.h"
 
+#include "Vec3.h"
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -74,13 +76,6 @@ double legendreAtZero(int l) {
   return v;
 }
 
-inline void normalise3(double* p) {
-  const double n = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
-  p[0] /= n;
-  p[1] /= n;
-  p[2] /= n;
-}
-
 /// Axes are reported in one hemisphere: z > 0, or z == 0 and y > 0, or z == y == 0 and x > 0.
 inline void canonicalAxis(double* u) {
   const bool flip = u[2] < 0 || (u[2] == 0 && (u[1] < 0 || (u[1] == 0 && u[0] < 0)));
@@ -89,26 +84,6 @@ inline void canonicalAxis(double* u) {
     u[1] = -u[1];
     u[2] = -u[2];
   }
-}
-
-/// Two unit vectors completing u (unit) to an orthonormal frame.
-inline void tangentBasis(const double* u, double* e1, double* e2) {
-  // Cross u with the coordinate axis it is least aligned with.
-  const double ax = std::abs(u[0]), ay = std::abs(u[1]), az = std::abs(u[2]);
-  double a[3] = { 0, 0, 0 };
-  if (ax <= ay && ax <= az)
-    a[0] = 1;
-  else if (ay <= az)
-    a[1] = 1;
-  else
-    a[2] = 1;
-  e1[0] = u[1] * a[2] - u[2] * a[1];
-  e1[1] = u[2] * a[0] - u[0] * a[2];
-  e1[2] = u[0] * a[1] - u[1] * a[0];
-  normalise3(e1);
-  e2[0] = u[1] * e1[2] - u[2] * e1[1];
-  e2[1] = u[2] * e1[0] - u[0] * e1[2];
-  e2[2] = u[0] * e1[1] - u[1] * e1[0];
 }
 
 } // namespace
@@ -526,10 +501,10 @@ void HARDIModel::refine(const double* c, double* u, double& value) const {
   const double h = 1e-3;
   for (int it = 0; it < 10; ++it) {
     double e1[3], e2[3];
-    tangentBasis(u, e1, e2);
+    vec3::tangentBasis(u, e1, e2);
     auto at = [&](double a, double b) {
       double p[3] = { u[0] + a * e1[0] + b * e2[0], u[1] + a * e1[1] + b * e2[1], u[2] + a * e1[2] + b * e2[2] };
-      normalise3(p);
+      vec3::normalise(p);
       return evaluate(c, p);
     };
     const double fap = at(h, 0), fam = at(-h, 0), fbp = at(0, h), fbm = at(0, -h), fab = at(h, h);
@@ -561,7 +536,7 @@ void HARDIModel::refine(const double* c, double* u, double& value) const {
     for (int k = 0; k < 6; ++k, t *= 0.5) {
       double p[3] = { u[0] + t * (sa * e1[0] + sb * e2[0]), u[1] + t * (sa * e1[1] + sb * e2[1]),
         u[2] + t * (sa * e1[2] + sb * e2[2]) };
-      normalise3(p);
+      vec3::normalise(p);
       const double f = evaluate(c, p);
       if (f >= f0) {
         u[0] = p[0];

@@ -2,6 +2,8 @@
 // single-fibre kernels to a voxel's SH coefficients.
 #include "be/PeakFit.h"
 
+#include "Vec3.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -14,34 +16,6 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kSqrt2 = 1.41421356237309504880;
 constexpr int kMaxC = 45;   // order 8
 constexpr int kMaxP = 3 * KernelPeakFit::kMaxFibres;
-
-inline void normalise3(double* p) {
-  const double n = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
-  p[0] /= n;
-  p[1] /= n;
-  p[2] /= n;
-}
-
-inline double dot3(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-
-/// Two unit vectors completing u (unit) to an orthonormal frame.
-inline void tangentBasis(const double* u, double* e1, double* e2) {
-  const double ax = std::abs(u[0]), ay = std::abs(u[1]), az = std::abs(u[2]);
-  double a[3] = { 0, 0, 0 };
-  if (ax <= ay && ax <= az)
-    a[0] = 1;
-  else if (ay <= az)
-    a[1] = 1;
-  else
-    a[2] = 1;
-  e1[0] = u[1] * a[2] - u[2] * a[1];
-  e1[1] = u[2] * a[0] - u[0] * a[2];
-  e1[2] = u[0] * a[1] - u[1] * a[0];
-  normalise3(e1);
-  e2[0] = u[1] * e1[2] - u[2] * e1[1];
-  e2[1] = u[2] * e1[0] - u[0] * e1[2];
-  e2[2] = u[0] * e1[1] - u[1] * e1[0];
-}
 
 /// Cholesky solve of the n x n SPD system a x = b (a row-major, overwritten; b -> x).
 bool smallSolve(double* a, int n, double* b) {
@@ -221,7 +195,7 @@ bool KernelPeakFit::fit(const double* coeffs, int k, double (*dirs)[3], double* 
   for (int i = 0; i < k; ++i) {
     for (int c = 0; c < 3; ++c)
       d[i][c] = dirs[i][c];
-    normalise3(d[i]);
+    vec3::normalise(d[i]);
     if (!std::isfinite(d[i][0] + d[i][1] + d[i][2]))
       return false;
     shEvaluateMRtrix(lmax_, d[i], y[i]);
@@ -265,14 +239,14 @@ bool KernelPeakFit::fit(const double* coeffs, int k, double (*dirs)[3], double* 
     double jac[kMaxP][kMaxC];
     double e1[kMaxFibres][3], e2[kMaxFibres][3];
     for (int i = 0; i < k; ++i) {
-      tangentBasis(d[i], e1[i], e2[i]);
+      vec3::tangentBasis(d[i], e1[i], e2[i]);
       double yp[kMaxC], ym[kMaxC];
       for (int axis = 0; axis < 2; ++axis) {
         const double* e = axis == 0 ? e1[i] : e2[i];
         double p[3] = { d[i][0] + h * e[0], d[i][1] + h * e[1], d[i][2] + h * e[2] };
         double q[3] = { d[i][0] - h * e[0], d[i][1] - h * e[1], d[i][2] - h * e[2] };
-        normalise3(p);
-        normalise3(q);
+        vec3::normalise(p);
+        vec3::normalise(q);
         shEvaluateMRtrix(lmax_, p, yp);
         shEvaluateMRtrix(lmax_, q, ym);
         for (int j = 0; j < C; ++j)
@@ -316,7 +290,7 @@ bool KernelPeakFit::fit(const double* coeffs, int k, double (*dirs)[3], double* 
         const double da = delta[3 * i + 1], db = delta[3 * i + 2];
         for (int c = 0; c < 3; ++c)
           dn[i][c] = d[i][c] + da * e1[i][c] + db * e2[i][c];
-        normalise3(dn[i]);
+        vec3::normalise(dn[i]);
         stepAngle = std::max(stepAngle, std::atan(std::sqrt(da * da + db * db)));
         shEvaluateMRtrix(lmax_, dn[i], yn[i]);
       }
@@ -346,8 +320,8 @@ bool KernelPeakFit::fit(const double* coeffs, int k, double (*dirs)[3], double* 
     bool far = false;
     for (int i = 0; i < k && !far; ++i) {
       double start[3] = { dirs[i][0], dirs[i][1], dirs[i][2] };
-      normalise3(start);
-      far = std::abs(dot3(start, d[i])) < cosMaxMove_;
+      vec3::normalise(start);
+      far = std::abs(vec3::dot(start, d[i])) < cosMaxMove_;
     }
     if (far)
       return false;
@@ -363,11 +337,11 @@ bool KernelPeakFit::fit(const double* coeffs, int k, double (*dirs)[3], double* 
     if (w[i] < params_.minWeightRatio * wmax)
       return false;
     double start[3] = { dirs[i][0], dirs[i][1], dirs[i][2] };
-    normalise3(start);
-    if (std::abs(dot3(start, d[i])) < cosMaxMove_)
+    vec3::normalise(start);
+    if (std::abs(vec3::dot(start, d[i])) < cosMaxMove_)
       return false;
     for (int q = 0; q < i; ++q)
-      if (std::abs(dot3(d[q], d[i])) > cosSeparation_)
+      if (std::abs(vec3::dot(d[q], d[i])) > cosSeparation_)
         return false;
   }
   for (int i = 0; i < k; ++i) {
