@@ -6,8 +6,12 @@
  * polylines' segments as GL_LINES; a geometry shader turns each segment into one
  * view-oriented quad and the fragment shader ray-casts, through it, the segment's piece of
  * tube of radius TubeRadius (world units): the cylinder cut by the miter planes of its joints,
- * plus round caps at polyline ends and spheres at sharp joints. It writes the depth of the
- * round surface (tubes intersect each other and surfaces correctly), shades the exact normal
+ * plus round caps at polyline ends and spheres at sharp joints. The fragments' depth follows
+ * the round surface, so tubes intersect each other and surfaces correctly: by default the
+ * strip is folded towards the eye onto the tube (five columns; the profile within 0.074
+ * radii), which keeps the depth test ahead of shading; with ExactDepth the fragment shader
+ * writes the ray-cast hit's depth instead (exact, but no hidden fragment is then rejected
+ * before it is shaded, slower for dense bundles: see the README). It shades the exact normal
  * with the renderer's lights (VTK's own lighting code) and draws a black outline band along the
  * silhouette. See Representations/README.md.
  *
@@ -16,7 +20,7 @@
  * RenderLinesAsTubes on, also fall back to VTK's own line drawing.
  *
  * TubeRadius, OutlineWidth and MaxDistance are shader uniforms: changing them neither
- * modifies this mapper nor rebuilds any buffer or shader. ColorCoding selects a compiled
+ * modifies this mapper nor rebuilds any buffer or shader. ColorCoding and ExactDepth select a compiled
  * variant of the shader (llvmpipe runs both sides of every branch): changing it recompiles the
  * shader once, nothing else. Changing the names of the ISMI or distance arrays rebuilds the
  * vertex buffers. None of these calls Modified(), so no pipeline re-executes.
@@ -67,6 +71,13 @@ public:
   ///@}
 
   ///@{
+  /// Per-fragment depth of the ray-cast surface (true) instead of the folded strip's depth
+  /// (false, default). Selects a shader variant (no Modified()).
+  void SetExactDepth(bool on) { this->ExactDepth = on; }
+  bool GetExactDepth() const { return this->ExactDepth; }
+  ///@}
+
+  ///@{
   /// Distance at which the HULL_DISTANCE coding reaches white. Default 5. Uniform only.
   void SetMaxDistance(double d) { this->MaxDistance = d > 1e-12 ? d : 1e-12; }
   double GetMaxDistance() const { return this->MaxDistance; }
@@ -104,6 +115,7 @@ protected:
   double TubeRadius = 0.25;
   double OutlineWidth = 0.15;
   int ColorCoding = COLOR_MAP;
+  bool ExactDepth = false;
   double MaxDistance = 5.0;
   std::string ISMIArrayName = "ISMI";
   std::string DistanceArrayName = "HullDistance";

@@ -297,6 +297,10 @@ void vtkBEStreamtubesMapperHelper::ReplaceShaderValues(
   {
     defines += "#define BE_VALUES\n";
   }
+  if (this->GetStreamtubesParent()->GetExactDepth())
+  {
+    defines += "#define BE_EXACT_DEPTH\n";
+  }
   for (std::string* src : { &VS, &GS, &FS })
   {
     vtkShaderProgram::Substitute(*src, "//VTK::System::Dec", defines);
@@ -413,6 +417,7 @@ bool vtkBEStreamtubesMapperHelper::GetNeedToRebuildShaders(
   key |= act->GetBackfaceProperty() ? 0x2000u : 0u;
   key |= this->UploadValues ? 0x4000u : 0u;
   key |= static_cast<unsigned int>(this->ActiveColorCoding(cellBO)) << 16;
+  key |= this->GetStreamtubesParent()->GetExactDepth() ? (1u << 24) : 0u;
 
   vtkMTimeType passTime = this->GetRenderPassStageMTime(act, &cellBO);
   if (cellBO.Program == nullptr || cellBO.ShaderSourceTime < this->GetMTime() ||
@@ -505,6 +510,14 @@ void vtkBEStreamtubesMapperHelper::SetCameraShaderParameters(
   if (prog->IsUniformUsed("beVCDC"))
   {
     prog->SetUniformMatrix("beVCDC", vcdc);
+  }
+  if (prog->IsUniformUsed("beViewport"))
+  {
+    int size[2];
+    int origin[2];
+    ren->GetTiledSizeAndOrigin(&size[0], &size[1], &origin[0], &origin[1]);
+    const float viewport[2] = { static_cast<float>(size[0]), static_cast<float>(size[1]) };
+    prog->SetUniform2f("beViewport", viewport);
   }
   if (prog->IsUniformUsed("beDepthZ"))
   {

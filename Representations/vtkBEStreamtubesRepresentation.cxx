@@ -84,6 +84,17 @@ int vtkBEStreamtubesRepresentation::GetColorCoding()
   return Tubes(this->Mapper)->GetColorCoding();
 }
 
+void vtkBEStreamtubesRepresentation::SetExactDepth(bool on)
+{
+  Tubes(this->Mapper)->SetExactDepth(on);
+  Tubes(this->LODMapper)->SetExactDepth(on);
+}
+
+bool vtkBEStreamtubesRepresentation::GetExactDepth()
+{
+  return Tubes(this->Mapper)->GetExactDepth();
+}
+
 void vtkBEStreamtubesRepresentation::SetMaxDistance(double d)
 {
   Tubes(this->Mapper)->SetMaxDistance(d);
@@ -163,5 +174,6 @@ void vtkBEStreamtubesRepresentation::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "TubeRadius: " << this->GetTubeRadius() << "\n";
   os << indent << "OutlineWidth: " << this->GetOutlineWidth() << "\n";
   os << indent << "ColorCoding: " << this->GetColorCoding() << "\n";
+  os << indent << "ExactDepth: " << this->GetExactDepth() << "\n";
   os << indent << "MaxDistance: " << this->GetMaxDistance() << "\n";
 }

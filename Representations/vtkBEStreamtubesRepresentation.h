@@ -46,6 +46,13 @@ public:
   ///@}
 
   ///@{
+  /// Per-fragment depth of the ray-cast surface instead of the folded strip's (see
+  /// vtkBEStreamtubesMapper). Default off.
+  void SetExactDepth(bool on);
+  bool GetExactDepth();
+  ///@}
+
+  ///@{
   /// Distance at which the hull-distance coding reaches white. Default 5.
   void SetMaxDistance(double d);
   double GetMaxDistance();

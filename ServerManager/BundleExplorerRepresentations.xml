@@ -65,6 +65,21 @@
         </Documentation>
       </IntVectorProperty>
 
+      <IntVectorProperty name="ExactDepth"
+                         command="SetExactDepth"
+                         number_of_elements="1"
+                         default_values="0">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          Depth of the tubes' round surface per fragment, from the ray cast (exact). Off (the
+          default): the depth of the tube's strip, folded towards the viewer onto the tube
+          (within 0.074 radii of the round surface, so intersections show faint corners), which
+          lets the GPU skip hidden fragments before shading them: exact depth makes dense
+          bundles slower, most on software rendering (Mesa llvmpipe; Representations/README.md
+          has the measurements).
+        </Documentation>
+      </IntVectorProperty>
+
       <DoubleVectorProperty name="MaxDistance"
                             command="SetMaxDistance"
                             number_of_elements="1"
@@ -132,6 +147,7 @@
             <Property name="OutlineWidth" />
             <Property name="ColorCoding" />
             <Property name="MaxDistance" />
+            <Property name="ExactDepth" panel_visibility="advanced" />
             <Property name="ISMIArrayName" panel_visibility="advanced" />
             <Property name="DistanceArrayName" panel_visibility="advanced" />
             <Hints>
@@ -169,6 +185,7 @@
             <Property name="OutlineWidth" />
             <Property name="ColorCoding" />
             <Property name="MaxDistance" />
+            <Property name="ExactDepth" panel_visibility="advanced" />
             <Property name="ISMIArrayName" panel_visibility="advanced" />
             <Property name="DistanceArrayName" panel_visibility="advanced" />
             <Hints>

@@ -4,7 +4,9 @@
 // them is not wanted); UniformFlow goes before //VTK::UniformFlow::Impl, Color after
 // //VTK::Color::Impl, Light after //VTK::Light::Impl. VTK's lighting therefore shades the
 // reconstructed surface with the renderer's lights, and picking and depth peeling see the
-// discards and the depth written here.
+// discards and, with BE_EXACT_DEPTH, the depth written here (else the geometry shader's
+// folded strip carries the surface's depth and no gl_FragDepth is written: hidden fragments
+// are then rejected before this shader runs).
 //BE::Dec
 uniform float beRadius;       // tube radius (view units = world units)
 uniform float beOutline;      // outline band, fraction of the radius; 0 = none
@@ -126,9 +128,11 @@ bool beSphere(vec3 o, vec3 d, vec3 c, float r2, out float mu, out float rim2)
     discard;
   }
   // only z and w of the projection: beDepthZ/W are rows 2 and 3 of the view-to-clip matrix
+#ifdef BE_EXACT_DEPTH
   float beNdcZ = dot(beDepthZ, vec4(beHit, 1.0)) / dot(beDepthW, vec4(beHit, 1.0));
   gl_FragDepth = clamp(
     0.5 * (gl_DepthRange.diff * beNdcZ + gl_DepthRange.near + gl_DepthRange.far), 0.0, 1.0);
+#endif
 //BE::Color
 #if BE_COLOR_CODING != 0
   {

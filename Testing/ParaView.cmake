@@ -76,6 +76,7 @@ endif()
 # --- streamtubes representation: API (pvpython), images in every run mode -------------------
 be_add_pvpython(pvpython_streamtubes pvpython 400 test_streamtubes.py)
 be_add_pvpython(render_streamtubes_builtin render 400 test_streamtubes_render.py builtin)
+be_add_pvpython(render_streamtubes_depth render 300 test_streamtubes_depth.py)
 be_add_test(render_streamtubes_pvbatch render 400 ${BE_PVBATCH} --force-offscreen-rendering
   ${be_py}/test_streamtubes_render.py pvbatch)
 be_add_test(clientserver_streamtubes clientserver 400 ${be_harness}/clientserver.sh 1

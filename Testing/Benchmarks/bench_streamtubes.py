@@ -6,6 +6,8 @@ are not mixed up) on the same display, 1024x1024 by default:
   streamtubes  this plugin's "Streamtubes" representation (TubeRadius r, outline on)
   linestubes   "Surface" with Render Lines As Tubes (LineWidth = the tubes' width in pixels)
   tubefilter   ParaView's Tube filter (12 sides, radius r) shown as "Surface"
+  exactdepth   (only when named in --routes) "Streamtubes" with ExactDepth on: the ray cast's
+               depth per fragment instead of the folded strip's
 
 Cases (seeded, smooth bundle-like fibers in a ~100 mm box, r = 0.3 mm, about 5 px wide on
 screen): "50k" = 50,000 fibers x 100 points (4.95M segments) and "1M" = 10,000 fibers x 101
@@ -124,13 +126,14 @@ def setup(args, routes):
     displays = {}
     info = dict(line_width_px=line_width, build_s=0.0, rss0=rss_mb())
     for route in routes:
-        if route == "streamtubes":
+        if route in ("streamtubes", "exactdepth"):
             # each route shows its own pipeline object (Show returns the same display for
             # the same source and view)
             d = Show(PassArrays(Input=src), view)
             d.SetRepresentationType("Streamtubes")
             d.TubeRadius = args.radius
             d.OutlineWidth = 0.15
+            d.ExactDepth = 1 if route == "exactdepth" else 0
         elif route == "linestubes":
             d = Show(PassArrays(Input=src), view)
             d.SetRepresentationType("Surface")
@@ -209,10 +212,11 @@ def worker_memory(args):
     rss0 = rss_mb()
     from paraview.simple import Show, Tube, PassArrays
     src = info["src"]
-    if args.route == "streamtubes":
+    if args.route in ("streamtubes", "exactdepth"):
         d = Show(PassArrays(Input=src), view)
         d.SetRepresentationType("Streamtubes")
         d.TubeRadius = args.radius
+        d.ExactDepth = 1 if args.route == "exactdepth" else 0
     elif args.route == "linestubes":
         d = Show(PassArrays(Input=src), view)
         d.SetRepresentationType("Surface")
@@ -229,7 +233,7 @@ def worker_memory(args):
     timed_frame(view)
     timed_frame(view)
     rss1 = rss_mb()
-    if args.route == "streamtubes":
+    if args.route in ("streamtubes", "exactdepth"):
         d.UpdatePropertyInformation()
         buffers = d.GetProperty("GPUBufferBytes").GetElement(0)
     elif args.route == "linestubes":
@@ -325,7 +329,7 @@ def main():
                      1e3 * t["first_s"], mem["rss_mb"], mem["buffers_mb"]))
         st = timing["routes"].get("streamtubes")
         labels = {"streamtubes": "Streamtubes", "linestubes": "Render Lines As Tubes",
-                  "tubefilter": "Tube filter (12 sides)"}
+                  "tubefilter": "Tube filter (12 sides)", "exactdepth": "Streamtubes, ExactDepth"}
         sides = {r: bejson.side(labels[r], seconds=timing["routes"][r]["median_s"], peak_mb=memory[r]["rss_mb"],
                                 buffers_mb=memory[r]["buffers_mb"],
                                 detail="median of %d frames" % timing["routes"][r]["frames"]) for r in routes}
@@ -361,6 +365,9 @@ def main():
             print("  memory rss  streamtubes / tube filter      %.3f  (target <= 0.2: %s)" % (rm, rm <= 0.2))
             print("  buffers     streamtubes / tube filter      %.3f  (target <= 0.2: %s)" % (rb, rb <= 0.2))
             ok = ok and rt <= 0.5 and rm <= 0.2 and rb <= 0.2
+        if "exactdepth" in routes:
+            print("  frame time  exact depth / streamtubes      %.3f  (ExactDepth on / off; no target)"
+                  % (timing["routes"]["exactdepth"]["median_s"] / st["median_s"]))
         if "linestubes" in routes:
             rl = st["median_s"] / timing["routes"]["linestubes"]["median_s"]
             print("  frame time  streamtubes / lines as tubes   %.3f  (target <= 1.5: %s)" % (rl, rl <= 1.5))

@@ -33,7 +33,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--plugin", required=True)
     ap.add_argument("--case", default="1M", choices=sorted(bench.CASES))
-    ap.add_argument("--route", default="streamtubes", choices=bench.ROUTES)
+    ap.add_argument("--route", default="streamtubes", choices=bench.ROUTES + ["exactdepth"])
     ap.add_argument("--frames", type=int, default=6)
     ap.add_argument("--warmup", type=int, default=2)
     ap.add_argument("--radius", type=float, default=bench.RADIUS)

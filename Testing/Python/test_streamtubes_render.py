@@ -17,7 +17,8 @@ Scenes (ProgrammableSource, so they are generated where the data lives, also on 
               round cap), an S-curve whose middle points at the eye, a hook with one segment
               along the ray (a round cross-section between two side segments): no flips
   crossing    two layers of tubes at the same depth, crossing through each other, and an
-              opaque sphere (a stand-in hull) cutting through tubes: per-fragment depth
+              opaque sphere (a stand-in hull) cutting through tubes: the folded strip's depth
+  crossing_exact  the same with ExactDepth (the ray cast's depth per fragment)
   outline     the bundle with OutlineWidth 0 (off) and thin tubes, parallel projection
 
 Used as a module by test_streamtubes.py (scenes and cameras).
@@ -216,8 +217,9 @@ def show_scene(name, view):
         # EYE of the generator: the fibers' tangents there run along the view rays
         set_camera(view, (0, 0, 24), (0.5, 0.0, 0), up=(0, 1, 0), angle=30.0)
         return d
-    if name == "crossing":
+    if name in ("crossing", "crossing_exact"):
         d = Show(fibers("crossing"), view)
+        d.ExactDepth = 1 if name == "crossing_exact" else 0
         d.SetRepresentationType("Streamtubes")
         d.ColorArrayName = [None, ""]
         d.ColorCoding = "Direction"
@@ -233,7 +235,8 @@ def show_scene(name, view):
     raise ValueError(name)
 
 
-SCENES = ["direction", "colormap", "ismi", "distance", "joints", "endon", "crossing", "outline"]
+SCENES = ["direction", "colormap", "ismi", "distance", "joints", "endon", "crossing",
+          "crossing_exact", "outline"]
 
 
 def main():
