@@ -2,12 +2,13 @@
 
 1. A straight tube of radius R seen side-on in parallel projection: the depth at each pixel
    against the round profile sqrt(R^2 - y^2) in front of the axis. ExactDepth (the ray-cast
-   hit's depth per fragment) within 0.01 R; the default folded strip within 0.08 R (its
-   profile is a five-column fit within 0.074 R), and within 0.03 R on average.
-2. The same tube tilted 50 degrees towards the eye, in perspective, with a second tube
-   crossing it: the folded depth against the exact depth of the same pixels, as eye distance,
-   within 0.08 R / cos(50) (a tilted tube's profile is stretched along the ray by 1/cos).
-3. Both modes draw the same pixels (silhouettes agree) and ExactDepth re-executes nothing.
+   hit's depth per fragment) within 0.01 R; the default folded strip within 0.085 R (its
+   5-column profile fits within 0.074 R) at 50 px per radius, and within 0.22 R at 3 px per
+   radius (3 columns below 4 px: 0.207 R).
+2. A tube tilted 50 degrees towards the eye, in perspective, crossed by a second tube, with
+   their caps in view: every drawn pixel's point (its ray at the depth read back) against the
+   true surface (two capsules). Exact within 0.01 R; folded within 0.3 R, 0.06 R on average.
+3. Both modes draw the same pixels, and ExactDepth re-executes nothing.
 """
 import builtins
 import math
