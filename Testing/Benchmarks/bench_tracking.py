@@ -53,6 +53,8 @@ ap.add_argument("--compare-reference-length", type=float, default=None, metavar=
 args = ap.parse_args()
 
 from paraview.simple import *  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "Python"))
+from mifwrite import write_mif  # noqa: E402
 from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy  # noqa: E402
 from vtkmodules.vtkCommonCore import vtkPoints  # noqa: E402
 from vtkmodules.vtkCommonDataModel import vtkPolyData  # noqa: E402
@@ -80,25 +82,9 @@ bvals = vtk_to_numpy(img.GetFieldData().GetArray("BValues")).astype(np.float64).
 bvecs = vtk_to_numpy(img.GetFieldData().GetArray("GradientDirections")).astype(np.float64).reshape(-1, 3)
 
 
-def write_mif(path, data, volumes, extra=()):
-    """Float32LE .mif in the phantom's order (x fastest; for 4-D the volume axis fastest)."""
-    hdr = "mrtrix image\ndim: %d,%d,%d%s\n" % (dims[0], dims[1], dims[2], ",%d" % volumes if volumes > 1 else "")
-    hdr += "vox: %g,%g,%g%s\n" % (h, h, h, ",1" if volumes > 1 else "")
-    hdr += "layout: +1,+2,+3,+0\n" if volumes > 1 else "layout: +0,+1,+2\n"
-    hdr += "datatype: Float32LE\n"
-    for r in range(3):
-        hdr += "transform: %d,%d,%d,%.17g\n" % (r == 0, r == 1, r == 2, origin[r])
-    hdr += "".join(e + "\n" for e in extra)
-    off = ((len(hdr) + 64) // 16 + 1) * 16
-    hdr += "file: . %d\nEND\n" % off
-    with open(path, "wb") as f:
-        f.write(hdr.encode().ljust(off, b"\0"))
-        f.write(np.ascontiguousarray(data, dtype="<f4").tobytes())
-
-
 scheme = ["dw_scheme: %.9g,%.9g,%.9g,%g" % (g[0], g[1], g[2], b) for g, b in zip(bvecs, bvals)]
-write_mif(P("dwi.mif"), dwi, nt, scheme)
-write_mif(P("wm.mif"), wm, 1)
+write_mif(P("dwi.mif"), dwi, nt, dims, h, origin, scheme)
+write_mif(P("wm.mif"), wm, 1, dims, h, origin)
 np.save(P("dwi.npy"), dwi)
 np.save(P("wm.npy"), wm)
 np.save(P("bvals.npy"), bvals)

@@ -63,6 +63,24 @@ def finish():
     print("all checks passed", flush=True)
 
 
+def plain_view(background, size=None, view=None):
+    """A render view for images that tests compare: a fixed BACKGROUND (ParaView's color
+    palette off, so no user setting changes it), no orientation axes, SIZE (pixels) when
+    given. VIEW: set up an existing view (the Qt client's own) instead of creating one."""
+    from paraview.simple import CreateRenderView
+    if view is None:
+        view = CreateRenderView()
+    if size is not None:
+        view.ViewSize = list(size)
+    view.OrientationAxesVisibility = 0
+    try:
+        view.UseColorPaletteForBackground = 0
+    except AttributeError:  # older ParaView: the background is used as it is
+        pass
+    view.Background = list(background)
+    return view
+
+
 def fetch(proxy):
     """The data object of a pipeline proxy, gathered to the client."""
     from paraview import servermanager

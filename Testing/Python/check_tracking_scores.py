@@ -36,6 +36,8 @@ import tempfile
 
 import numpy as np
 
+from mifwrite import write_mif
+
 ap = argparse.ArgumentParser()
 ap.add_argument("--plugin", default=os.environ.get("BE_PLUGIN"))
 ap.add_argument("--tmpdir", default=tempfile.gettempdir())
@@ -137,21 +139,6 @@ np.savetxt(w + "/sim.bval", bvals[None], fmt="%g")
 # FSL bvecs: voxel axes with x flipped for a positive-determinant affine (here: world with -x).
 np.savetxt(w + "/sim.bvec", (g * np.array([-1.0, 1.0, 1.0])).T, fmt="%.8f")
 """
-
-
-def write_mif(path, data, volumes, dims, h, origin, extra=()):
-    hdr = "mrtrix image\ndim: %d,%d,%d%s\n" % (dims[0], dims[1], dims[2], ",%d" % volumes if volumes > 1 else "")
-    hdr += "vox: %g,%g,%g%s\n" % (h, h, h, ",1" if volumes > 1 else "")
-    hdr += "layout: +1,+2,+3,+0\n" if volumes > 1 else "layout: +0,+1,+2\n"
-    hdr += "datatype: Float32LE\n"
-    for r in range(3):
-        hdr += "transform: %d,%d,%d,%.17g\n" % (r == 0, r == 1, r == 2, origin[r])
-    hdr += "".join(e + "\n" for e in extra)
-    off = ((len(hdr) + 64) // 16 + 1) * 16
-    hdr += "file: . %d\nEND\n" % off
-    with open(path, "wb") as f:
-        f.write(hdr.encode().ljust(off, b"\0"))
-        f.write(np.ascontiguousarray(data, dtype="<f4").tobytes())
 
 
 def read_tck(path):

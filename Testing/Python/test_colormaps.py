@@ -38,11 +38,7 @@ for c in range(3):
 print("voxels per ISMI class:", classes, flush=True)
 betest.check(classes.min() > 0, "the phantom should have voxels of all three classes: %s" % classes)
 
-view = CreateRenderView()
-view.ViewSize = [320, 320]
-view.OrientationAxesVisibility = 0
-view.Background = [0.2, 0.2, 0.3]
-view.UseColorPaletteForBackground = 0
+view = betest.plain_view([0.2, 0.2, 0.3], [320, 320])
 disp = Show(model, view)
 disp.SetRepresentationType("Slice")
 disp.SliceMode = "XY Plane"

@@ -49,14 +49,7 @@ if mode == "mpi":
 bounds = marked.GetDataInformation().GetBounds()
 center = [0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]), 0.5 * (bounds[4] + bounds[5])]
 
-view = CreateRenderView()
-view.ViewSize = [W, H]
-view.OrientationAxesVisibility = 0
-view.Background = [1, 1, 1]
-try:
-    view.UseColorPaletteForBackground = 0
-except AttributeError:
-    pass
+view = betest.plain_view([1, 1, 1], [W, H])
 for src, color in ((b0, [0.85, 0.1, 0.1]), (b1, [0.1, 0.7, 0.1])):
     d = Show(src, view)
     d.ColorArrayName = ["POINTS", ""]

@@ -57,13 +57,7 @@ ph = HARDIPhantom(NumberOfFibers=60)
 b0 = Threshold(Input=OutputPort(ph, 1), Scalars=["CELLS", "Bundle"], LowerThreshold=0, UpperThreshold=0)
 hull = FiberHull(Input=b0)
 hull.UpdatePipeline()
-view = GetActiveViewOrCreate("RenderView")
-view.OrientationAxesVisibility = 0
-try:
-    view.UseColorPaletteForBackground = 0
-except AttributeError:
-    pass
-view.Background = [1, 1, 1]
+view = betest.plain_view([1, 1, 1], view=GetActiveViewOrCreate("RenderView"))
 fd = Show(b0, view)
 fd.ColorArrayName = ["POINTS", ""]
 fd.AmbientColor = fd.DiffuseColor = [0.85, 0.1, 0.1]

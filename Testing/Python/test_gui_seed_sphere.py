@@ -29,13 +29,7 @@ ph = HARDIPhantom(CrossingAngle=60, SNR=30, NumberOfDirections=60)
 model = HARDIModel(Input=ph)
 tr = FiberTracking(Input=model, SeedType="Sphere", SeedCenter=[-24.0, 0.0, 0.0], SeedRadius=5.0,
                    SeedsPerVoxel=16, StepSize=0.5, MinLength=5.0)
-view = GetActiveViewOrCreate("RenderView")
-view.OrientationAxesVisibility = 0
-try:
-    view.UseColorPaletteForBackground = 0
-except AttributeError:
-    pass
-view.Background = [0.1, 0.1, 0.15]
+view = betest.plain_view([0.1, 0.1, 0.15], view=GetActiveViewOrCreate("RenderView"))
 td = Show(tr, view)
 td.ColorArrayName = ["POINTS", ""]
 td.AmbientColor = td.DiffuseColor = [0.85, 0.1, 0.1]

@@ -9,13 +9,7 @@ from paraview.simple import *
 betest.load_plugin(globals())
 import test_streamtubes_render as scenes
 
-view = GetActiveViewOrCreate("RenderView")
-view.OrientationAxesVisibility = 0
-try:
-    view.UseColorPaletteForBackground = 0
-except AttributeError:
-    pass
-view.Background = [0.16, 0.16, 0.2]
+view = betest.plain_view([0.16, 0.16, 0.2], view=GetActiveViewOrCreate("RenderView"))
 d = scenes.show_scene("joints", view)
 betest.check("Streamtubes" in d.Representation.Available, "Streamtubes not offered in the GUI")
 Render(view)

@@ -264,14 +264,7 @@ for name, make in (("Fiber Hull", lambda: FiberHull(Input=reader)),
         Delete(proxy)
 
 # --- render the curved hull with its fibers and look at it --------------------------------------
-view = CreateView("RenderView")
-view.ViewSize = [800, 600]
-view.OrientationAxesVisibility = 0
-view.Background = [1.0, 1.0, 1.0]
-try:
-    view.UseColorPaletteForBackground = 0
-except AttributeError:
-    pass
+view = betest.plain_view([1.0, 1.0, 1.0], [800, 600])
 fib = Show(reader, view)
 fib.ColorArrayName = ["POINTS", ""]
 fib.AmbientColor = fib.DiffuseColor = [0.85, 0.1, 0.1]

@@ -25,14 +25,7 @@ info = ph.GetDataInformation()
 # Pieces of a distributed image share their boundary points, so check the extent.
 betest.check(tuple(info.GetExtent()) == (0, 31, 0, 31, 0, 11), "phantom extent: %s" % (info.GetExtent(),))
 
-view = CreateRenderView()
-view.ViewSize = [640, 480]
-view.OrientationAxesVisibility = 0
-view.Background = [0.15, 0.15, 0.2]
-try:
-    view.UseColorPaletteForBackground = 0
-except AttributeError:
-    pass
+view = betest.plain_view([0.15, 0.15, 0.2], [640, 480])
 
 sl = Slice(Input=ph)
 sl.SliceType = "Plane"

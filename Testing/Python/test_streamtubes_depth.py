@@ -58,15 +58,7 @@ def depth_buffer(view):
 
 
 def make_view():
-    v = CreateView("RenderView")
-    v.ViewSize = [W, H]
-    v.OrientationAxesVisibility = 0
-    v.Background = [0.2, 0.2, 0.25]
-    try:
-        v.UseColorPaletteForBackground = 0
-    except AttributeError:
-        pass
-    return v
+    return betest.plain_view([0.2, 0.2, 0.25], [W, H])
 
 
 # --- 1. side-on, parallel: against the analytic profile --------------------------------------

@@ -134,14 +134,7 @@ def fibers(scene):
 
 
 def make_view():
-    view = CreateRenderView()
-    view.ViewSize = SIZE
-    view.OrientationAxesVisibility = 0
-    try:
-        view.UseColorPaletteForBackground = 0
-    except AttributeError:
-        pass
-    view.Background = [0.16, 0.16, 0.2]
+    view = betest.plain_view([0.16, 0.16, 0.2], SIZE)
     return view
 
 
