@@ -18,6 +18,7 @@
 #include "be/HARDIModel.h"
 #include "be/SingleFiberResponse.h"
 #include "be/Phantom.h"
+#include "../Unit/ExportTools.h"
 
 #include <algorithm>
 #include <atomic>
@@ -36,16 +37,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-template <typename T>
-void writeRaw(const fs::path& p, const std::vector<T>& v) {
-  std::ofstream f(p, std::ios::binary);
-  f.write(reinterpret_cast<const char*>(v.data()), std::streamsize(v.size() * sizeof(T)));
-}
-
-struct Output {
-  std::vector<float> sh, gfa, peaks, peakValues, ismiIndex;
-  std::vector<uint8_t> peakCount, ismi, valid;
-};
+using be_export::writeRaw;
 
 } // namespace
 
@@ -114,7 +106,7 @@ int main(int argc, char** argv) {
       mp.peakOverlapFit = peakFit;
     }
 
-    Output o;
+    be_export::ModelOutputs o;
     std::vector<double> times, cpuTimes;
     auto cpuNow = [] {
       timespec ts{};
@@ -128,14 +120,7 @@ int main(int argc, char** argv) {
       const be::HARDIModel model(mp, d.bvalues, d.directions);
       const size_t c = size_t(model.numCoefficients());
       sphereVertices = model.sphere().vertices.size();
-      o.sh.resize(nv * c);
-      o.gfa.resize(nv);
-      o.peaks.resize(nv * 9);
-      o.peakValues.resize(nv * 3);
-      o.ismiIndex.resize(nv);
-      o.peakCount.resize(nv);
-      o.ismi.resize(nv);
-      o.valid.resize(nv);
+      o.resize(nv, c);
       std::atomic<size_t> next{ 0 };
       const size_t chunk = 512;
       auto work = [&] {
@@ -148,14 +133,7 @@ int main(int argc, char** argv) {
           const size_t last = std::min(nv, first + chunk);
           for (size_t v = first; v < last; ++v) {
             model.fitVoxel(d.signal.data() + v * nt, ws, res);
-            std::copy(res.sh.begin(), res.sh.begin() + std::ptrdiff_t(c), o.sh.begin() + std::ptrdiff_t(v * c));
-            o.gfa[v] = res.gfa;
-            std::copy(res.peaks.begin(), res.peaks.end(), o.peaks.begin() + std::ptrdiff_t(v * 9));
-            std::copy(res.peakValues.begin(), res.peakValues.end(), o.peakValues.begin() + std::ptrdiff_t(v * 3));
-            o.ismiIndex[v] = res.ismiIndex;
-            o.peakCount[v] = res.peakCount;
-            o.ismi[v] = res.ismi;
-            o.valid[v] = res.valid;
+            o.store(v, res);
           }
         }
       };
@@ -175,14 +153,7 @@ int main(int argc, char** argv) {
 
     if (!writeDir.empty()) {
       const fs::path dir = writeDir;
-      fs::create_directories(dir);
-      std::ofstream(dir / "dims.txt") << d.dimensions[0] << " " << d.dimensions[1] << " " << d.dimensions[2] << " "
-                                      << d.numVolumes << "\n";
-      be::GradientTable g;
-      g.bvalues = d.bvalues;
-      g.directions = d.directions;
-      be::writeFSLGradients((dir / "bvals.txt").string(), (dir / "bvecs.txt").string(), g);
-      writeRaw(dir / "signal.f32", d.signal);
+      be_export::writePhantomInputs(dir, d);
       writeRaw(dir / "gfa.f32", o.gfa);
       writeRaw(dir / "peakcount.u8", o.peakCount);
       if (csd) {
@@ -193,14 +164,7 @@ int main(int argc, char** argv) {
         fr << "\n";
       }
       const be::HARDIModel model(mp, d.bvalues, d.directions);
-      std::ofstream fv(dir / "sphere_vertices.txt"), fe(dir / "sphere_edges.txt"), ff(dir / "sphere_faces.txt");
-      fv.precision(17);
-      for (const auto& v : model.sphere().vertices)
-        fv << v[0] << " " << v[1] << " " << v[2] << "\n";
-      for (const auto& e : model.sphere().edges)
-        fe << e[0] << " " << e[1] << "\n";
-      for (const auto& t : model.sphere().faces)
-        ff << t[0] << " " << t[1] << " " << t[2] << "\n";
+      be_export::writeSphere(dir, model.sphere());
     }
     std::printf("seconds=%.4f median=%.4f cpu_seconds=%.4f voxels=%zu threads=%d cpu_us_per_voxel=%.3f "
                 "sphere_vertices=%zu runs=%d model=%s response_seconds=%.4f\n",

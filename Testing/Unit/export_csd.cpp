@@ -14,6 +14,7 @@
 #include "be/HARDIModel.h"
 #include "be/Phantom.h"
 #include "be/SingleFiberResponse.h"
+#include "ExportTools.h"
 
 #include <chrono>
 #include <cstdio>
@@ -26,23 +27,8 @@
 namespace {
 namespace fs = std::filesystem;
 
-template <typename T>
-void writeRaw(const fs::path& p, const std::vector<T>& v) {
-  std::ofstream f(p, std::ios::binary);
-  f.write(reinterpret_cast<const char*>(v.data()), std::streamsize(v.size() * sizeof(T)));
-  if (!f)
-    throw std::runtime_error("cannot write " + p.string());
-}
-
-template <typename T>
-std::vector<T> readRaw(const fs::path& p, size_t n) {
-  std::vector<T> v(n);
-  std::ifstream f(p, std::ios::binary);
-  f.read(reinterpret_cast<char*>(v.data()), std::streamsize(n * sizeof(T)));
-  if (!f)
-    throw std::runtime_error("cannot read " + p.string());
-  return v;
-}
+using be_export::readRaw;
+using be_export::writeRaw;
 
 void fit(const fs::path& dir, const std::vector<double>& bvals, const std::vector<std::array<double, 3>>& dirs,
   const std::vector<float>& signal, size_t nv) {
@@ -94,14 +80,7 @@ void exportCase(const fs::path& dir, double angle, double snr) {
   p.dimensions = { 40, 40, 8 };
   p.seed = uint64_t(7 + angle + snr);
   const be::PhantomData d = be::makePhantom(p);
-  fs::create_directories(dir);
-  std::ofstream(dir / "dims.txt") << d.dimensions[0] << " " << d.dimensions[1] << " " << d.dimensions[2] << " "
-                                  << d.numVolumes << "\n";
-  be::GradientTable g;
-  g.bvalues = d.bvalues;
-  g.directions = d.directions;
-  be::writeFSLGradients((dir / "bvals.txt").string(), (dir / "bvecs.txt").string(), g);
-  writeRaw(dir / "signal.f32", d.signal);
+  be_export::writePhantomInputs(dir, d);
   writeRaw(dir / "truedirs.f32", d.trueDirections);
   writeRaw(dir / "fractions.f32", d.fractions);
   writeRaw(dir / "fibercount.u8", d.fiberCount);

@@ -16,6 +16,7 @@
 #include "be/GradientTable.h"
 #include "be/HARDIModel.h"
 #include "be/Phantom.h"
+#include "ExportTools.h"
 
 #include <chrono>
 #include <cstdio>
@@ -31,42 +32,18 @@ namespace {
 
 namespace fs = std::filesystem;
 
-template <typename T>
-void writeRaw(const fs::path& p, const std::vector<T>& v) {
-  std::ofstream f(p, std::ios::binary);
-  f.write(reinterpret_cast<const char*>(v.data()), std::streamsize(v.size() * sizeof(T)));
-  if (!f)
-    throw std::runtime_error("cannot write " + p.string());
-}
+using be_export::ModelOutputs;
+using be_export::writeRaw;
 
-struct Outputs {
-  std::vector<float> sh, gfa, peaks, peakValues, ismiIndex;
-  std::vector<uint8_t> peakCount, ismi, valid;
-};
-
-Outputs run(const be::HARDIModel& model, const be::PhantomData& d) {
-  const size_t nv = d.numVoxels(), nt = size_t(d.numVolumes), c = size_t(model.numCoefficients());
-  Outputs o;
-  o.sh.resize(nv * c);
-  o.gfa.resize(nv);
-  o.peaks.resize(nv * 9);
-  o.peakValues.resize(nv * 3);
-  o.ismiIndex.resize(nv);
-  o.peakCount.resize(nv);
-  o.ismi.resize(nv);
-  o.valid.resize(nv);
+ModelOutputs run(const be::HARDIModel& model, const be::PhantomData& d) {
+  const size_t nv = d.numVoxels(), nt = size_t(d.numVolumes);
+  ModelOutputs o;
+  o.resize(nv, size_t(model.numCoefficients()));
   be::HARDIModel::Workspace ws(model);
   be::VoxelResult r;
   for (size_t v = 0; v < nv; ++v) {
     model.fitVoxel(d.signal.data() + v * nt, ws, r);
-    std::copy(r.sh.begin(), r.sh.begin() + std::ptrdiff_t(c), o.sh.begin() + std::ptrdiff_t(v * c));
-    o.gfa[v] = r.gfa;
-    std::copy(r.peaks.begin(), r.peaks.end(), o.peaks.begin() + std::ptrdiff_t(v * 9));
-    std::copy(r.peakValues.begin(), r.peakValues.end(), o.peakValues.begin() + std::ptrdiff_t(v * 3));
-    o.ismiIndex[v] = r.ismiIndex;
-    o.peakCount[v] = r.peakCount;
-    o.ismi[v] = r.ismi;
-    o.valid[v] = r.valid ? 1 : 0;
+    o.store(v, r);
   }
   return o;
 }
@@ -83,16 +60,14 @@ void exportCase(const fs::path& dir, double snr, double angle, int subdivisions)
   mp.sphereSubdivisions = subdivisions;
   const auto t0 = std::chrono::steady_clock::now();
   const be::HARDIModel model(mp, d.bvalues, d.directions);
-  const Outputs o = run(model, d);
+  const ModelOutputs o = run(model, d);
   const auto t1 = std::chrono::steady_clock::now();
   be::HARDIModelParams dp = mp;
   dp.refinePeaks = false;
   const be::HARDIModel discrete(dp, d.bvalues, d.directions);
-  const Outputs od = run(discrete, d);
+  const ModelOutputs od = run(discrete, d);
 
-  fs::create_directories(dir);
-  std::ofstream(dir / "dims.txt") << d.dimensions[0] << " " << d.dimensions[1] << " " << d.dimensions[2] << " "
-                                  << d.numVolumes << "\n";
+  be_export::writePhantomInputs(dir, d);
   {
     std::ofstream f(dir / "params.txt");
     f.precision(17);
@@ -103,24 +78,9 @@ void exportCase(const fs::path& dir, double snr, double angle, int subdivisions)
       << "\nsnr " << snr << "\ncrossingAngle " << angle << "\nbValue " << p.bValue << "\nnumDirections "
       << p.numDirections << "\nseconds " << std::chrono::duration<double>(t1 - t0).count() << "\n";
   }
-  be::GradientTable g;
-  g.bvalues = d.bvalues;
-  g.directions = d.directions;
-  be::writeFSLGradients((dir / "bvals.txt").string(), (dir / "bvecs.txt").string(), g);
-  writeRaw(dir / "signal.f32", d.signal);
   writeRaw(dir / "truedirs.f32", d.trueDirections);
   writeRaw(dir / "fibercount.u8", d.fiberCount);
-  {
-    const be::SphereMesh& s = model.sphere();
-    std::ofstream fv(dir / "sphere_vertices.txt"), fe(dir / "sphere_edges.txt"), ff(dir / "sphere_faces.txt");
-    fv.precision(17);
-    for (const auto& v : s.vertices)
-      fv << v[0] << " " << v[1] << " " << v[2] << "\n";
-    for (const auto& e : s.edges)
-      fe << e[0] << " " << e[1] << "\n";
-    for (const auto& t : s.faces)
-      ff << t[0] << " " << t[1] << " " << t[2] << "\n";
-  }
+  be_export::writeSphere(dir, model.sphere());
   writeRaw(dir / "sh.f32", o.sh);
   writeRaw(dir / "gfa.f32", o.gfa);
   writeRaw(dir / "peaks.f32", o.peaks);
