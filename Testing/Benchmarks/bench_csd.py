@@ -22,6 +22,7 @@ import argparse
 import os
 import re
 import resource
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -141,10 +142,7 @@ def main():
             [bejson.ratio("vs MRtrix", t_mr / t_ours, "x faster", ">=", 1),
              bejson.ratio("CPU vs MRtrix", c_mr / c_ours, "x"),
              bejson.ratio("vs DIPY", t_dp / t_ours, "x faster", ">=", 5)])])
-    for f in os.listdir(d):
-        p = os.path.join(d, f)
-        if os.path.isfile(p):
-            os.remove(p)
+    shutil.rmtree(d, ignore_errors=True)  # the folder too (it was left behind, empty)
     return 0
 
 

@@ -12,7 +12,8 @@ log="$(mktemp)"
 # the representation's groups are on screen, not below the filter's).
 cfg="$(mktemp -d)"
 mkdir -p "$cfg/ParaView"
-printf '[GeneralSettings]\nShowWelcomeDialog=false\n' >"$cfg/ParaView/ParaView5.11.ini"
+# (ParaView 5.11 reads ParaView5.11.0.ini, key GeneralSettings.ShowWelcomeDialog in [General].)
+printf '[General]\nGeneralSettings.ShowWelcomeDialog=false\n' >"$cfg/ParaView/ParaView5.11.0.ini"
 printf '{ "settings" : { "GeneralSettings" : { "PropertiesPanelMode" : 1 } } }\n' \
   >"$cfg/ParaView/ParaView-UserSettings.json"
 BE_GUI=1 XDG_CONFIG_HOME="$cfg" paraview --script="$script" >"$log" 2>&1 &
