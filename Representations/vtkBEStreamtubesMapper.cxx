@@ -91,7 +91,7 @@ void vtkBEStreamtubesMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "TubeRadius: " << this->TubeRadius << "\n";
   os << indent << "OutlineWidth: " << this->OutlineWidth << "\n";
   os << indent << "ColorCoding: " << this->ColorCoding << "\n";
-  os << indent << "ExactDepth: " << this->ExactDepth << "\n";
+  os << indent << "DepthMode: " << this->DepthMode << "\n";
   os << indent << "MaxDistance: " << this->MaxDistance << "\n";
   os << indent << "ISMIArrayName: " << this->ISMIArrayName << "\n";
   os << indent << "DistanceArrayName: " << this->DistanceArrayName << "\n";

@@ -7,11 +7,14 @@
  * view-oriented quad and the fragment shader ray-casts, through it, the segment's piece of
  * tube of radius TubeRadius (world units): the cylinder cut by the miter planes of its joints,
  * plus round caps at polyline ends and spheres at sharp joints. The fragments' depth follows
- * the round surface, so tubes intersect each other and surfaces correctly: by default the
- * strip is folded towards the eye onto the tube (five columns; the profile within 0.074
- * radii), which keeps the depth test ahead of shading; with ExactDepth the fragment shader
- * writes the ray-cast hit's depth instead (exact, but no hidden fragment is then rejected
- * before it is shaded, slower for dense bundles: see the README). It shades the exact normal
+ * the round surface, so tubes intersect each other and surfaces correctly, in one of two ways
+ * (DepthMode): the strip folded towards the eye onto the tube (within 0.074 radii, 0.207 for
+ * tubes under 4 pixels in radius), which keeps the depth test ahead of shading, or the
+ * ray-cast hit's depth written per fragment (exact, but no hidden fragment is then rejected
+ * before it is shaded: slower for dense bundles). AUTOMATIC, the default, takes the fold where
+ * the tubes are under 4 pixels in radius at the centre of their bounds (its error is then
+ * under a pixel) and exact depth for wider tubes, whose polygonal intersection curves would
+ * show. See the README. It shades the exact normal
  * with the renderer's lights (VTK's own lighting code) and draws a black outline band along the
  * silhouette. See Representations/README.md.
  *
@@ -20,7 +23,7 @@
  * RenderLinesAsTubes on, also fall back to VTK's own line drawing.
  *
  * TubeRadius, OutlineWidth and MaxDistance are shader uniforms: changing them neither
- * modifies this mapper nor rebuilds any buffer or shader. ColorCoding and ExactDepth select a compiled
+ * modifies this mapper nor rebuilds any buffer or shader. ColorCoding and DepthMode select a compiled
  * variant of the shader (llvmpipe runs both sides of every branch): changing it recompiles the
  * shader once, nothing else. Changing the names of the ISMI or distance arrays rebuilds the
  * vertex buffers. None of these calls Modified(), so no pipeline re-executes.
@@ -70,12 +73,22 @@ public:
   int GetColorCoding() const { return this->ColorCoding; }
   ///@}
 
+  /// How fragments get their depth (see the class comment).
+  enum DepthModes
+  {
+    DEPTH_AUTOMATIC = 0, ///< FOLDED for tubes under 4 px in radius on screen, else EXACT
+    DEPTH_FOLDED = 1,    ///< the folded strip's rasterized depth
+    DEPTH_EXACT = 2      ///< gl_FragDepth of the ray-cast hit
+  };
+
   ///@{
-  /// Per-fragment depth of the ray-cast surface (true) instead of the folded strip's depth
-  /// (false, default). Selects a shader variant (no Modified()).
-  void SetExactDepth(bool on) { this->ExactDepth = on; }
-  bool GetExactDepth() const { return this->ExactDepth; }
+  /// One of DepthModes. Default DEPTH_AUTOMATIC. Selects a shader variant (no Modified()).
+  void SetDepthMode(int m) { this->DepthMode = (m < DEPTH_AUTOMATIC || m > DEPTH_EXACT) ? DEPTH_AUTOMATIC : m; }
+  int GetDepthMode() const { return this->DepthMode; }
   ///@}
+
+  /// Radius (pixels) below which DEPTH_AUTOMATIC folds.
+  static constexpr double AutomaticFoldPixels = 4.0;
 
   ///@{
   /// Distance at which the HULL_DISTANCE coding reaches white. Default 5. Uniform only.
@@ -115,7 +128,7 @@ protected:
   double TubeRadius = 0.25;
   double OutlineWidth = 0.15;
   int ColorCoding = COLOR_MAP;
-  bool ExactDepth = false;
+  int DepthMode = DEPTH_AUTOMATIC;
   double MaxDistance = 5.0;
   std::string ISMIArrayName = "ISMI";
   std::string DistanceArrayName = "HullDistance";

@@ -10,8 +10,10 @@
 #include "vtkColorTransferFunction.h"
 #include "vtkFloatArray.h"
 #include "vtkLookupTable.h"
+#include "vtkMath.h"
 #include "vtkMatrix3x3.h"
 #include "vtkMatrix4x4.h"
+#include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkOpenGLActor.h"
 #include "vtkOpenGLCamera.h"
@@ -297,7 +299,7 @@ void vtkBEStreamtubesMapperHelper::ReplaceShaderValues(
   {
     defines += "#define BE_VALUES\n";
   }
-  if (this->GetStreamtubesParent()->GetExactDepth())
+  if (this->ExactDepthNow)
   {
     defines += "#define BE_EXACT_DEPTH\n";
   }
@@ -380,6 +382,58 @@ void vtkBEStreamtubesMapperHelper::ReplaceShaderValues(
 }
 
 //------------------------------------------------------------------------------
+bool vtkBEStreamtubesMapperHelper::UseExactDepth(vtkRenderer* ren, vtkActor* act)
+{
+  vtkBEStreamtubesMapper* parent = this->GetStreamtubesParent();
+  const int mode = parent->GetDepthMode();
+  if (mode != vtkBEStreamtubesMapper::DEPTH_AUTOMATIC)
+  {
+    return mode == vtkBEStreamtubesMapper::DEPTH_EXACT;
+  }
+  double b[6];
+  act->GetBounds(b);
+  vtkCamera* cam = ren->GetActiveCamera();
+  int size[2];
+  int origin[2];
+  ren->GetTiledSizeAndOrigin(&size[0], &size[1], &origin[0], &origin[1]);
+  if (!cam || !(b[0] <= b[1]) || size[1] < 1)
+  {
+    return true; // nothing to judge by: the exact route
+  }
+  // world radius: the model radius times the actor's largest scale
+  vtkNew<vtkMatrix4x4> m;
+  act->GetMatrix(m);
+  double scale = 0.0;
+  for (int j = 0; j < 3; ++j)
+  {
+    const double c = std::sqrt(m->GetElement(0, j) * m->GetElement(0, j) +
+      m->GetElement(1, j) * m->GetElement(1, j) + m->GetElement(2, j) * m->GetElement(2, j));
+    scale = std::max(scale, c);
+  }
+  const double radius = parent->GetTubeRadius() * scale;
+  double pixels = 0.0;
+  if (cam->GetParallelProjection())
+  {
+    pixels = radius * size[1] / (2.0 * std::max(cam->GetParallelScale(), 1e-30));
+  }
+  else
+  {
+    const double* eye = cam->GetPosition();
+    const double c[3] = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]) };
+    const double d = std::sqrt((c[0] - eye[0]) * (c[0] - eye[0]) + (c[1] - eye[1]) * (c[1] - eye[1]) +
+      (c[2] - eye[2]) * (c[2] - eye[2]));
+    if (d <= radius)
+    {
+      return true;
+    }
+    const double t = std::tan(0.5 * vtkMath::RadiansFromDegrees(cam->GetViewAngle()));
+    pixels = radius * size[1] / (2.0 * d * std::max(t, 1e-12));
+  }
+  const double limit = vtkBEStreamtubesMapper::AutomaticFoldPixels * (this->ExactDepthNow ? 0.9 : 1.1);
+  return pixels > limit;
+}
+
+//------------------------------------------------------------------------------
 bool vtkBEStreamtubesMapperHelper::GetNeedToRebuildShaders(
   vtkOpenGLHelper& cellBO, vtkRenderer* ren, vtkActor* act)
 {
@@ -417,7 +471,8 @@ bool vtkBEStreamtubesMapperHelper::GetNeedToRebuildShaders(
   key |= act->GetBackfaceProperty() ? 0x2000u : 0u;
   key |= this->UploadValues ? 0x4000u : 0u;
   key |= static_cast<unsigned int>(this->ActiveColorCoding(cellBO)) << 16;
-  key |= this->GetStreamtubesParent()->GetExactDepth() ? (1u << 24) : 0u;
+  this->ExactDepthNow = this->UseExactDepth(ren, act);
+  key |= this->ExactDepthNow ? (1u << 24) : 0u;
 
   vtkMTimeType passTime = this->GetRenderPassStageMTime(act, &cellBO);
   if (cellBO.Program == nullptr || cellBO.ShaderSourceTime < this->GetMTime() ||

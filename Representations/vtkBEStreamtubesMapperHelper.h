@@ -63,6 +63,13 @@ protected:
 
   vtkBEStreamtubesMapper* GetStreamtubesParent();
 
+  /// The parent's DepthMode resolved for this render: true for exact (per-fragment) depth.
+  /// DEPTH_AUTOMATIC compares the tubes' radius on screen at the centre of the actor's
+  /// bounds with AutomaticFoldPixels, with a 10% hysteresis so a view near the threshold does
+  /// not recompile the shader on every frame.
+  bool UseExactDepth(vtkRenderer* ren, vtkActor* act);
+  bool ExactDepthNow = false;
+
   // Set in BuildBufferObjects: does any block carry the ISMI / distance array?
   bool UploadValues = false;
   int ValuesPresent = 0; // bit 0 ISMI, bit 1 distance

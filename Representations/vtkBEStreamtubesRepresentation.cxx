@@ -84,15 +84,15 @@ int vtkBEStreamtubesRepresentation::GetColorCoding()
   return Tubes(this->Mapper)->GetColorCoding();
 }
 
-void vtkBEStreamtubesRepresentation::SetExactDepth(bool on)
+void vtkBEStreamtubesRepresentation::SetDepthMode(int m)
 {
-  Tubes(this->Mapper)->SetExactDepth(on);
-  Tubes(this->LODMapper)->SetExactDepth(on);
+  Tubes(this->Mapper)->SetDepthMode(m);
+  Tubes(this->LODMapper)->SetDepthMode(m);
 }
 
-bool vtkBEStreamtubesRepresentation::GetExactDepth()
+int vtkBEStreamtubesRepresentation::GetDepthMode()
 {
-  return Tubes(this->Mapper)->GetExactDepth();
+  return Tubes(this->Mapper)->GetDepthMode();
 }
 
 void vtkBEStreamtubesRepresentation::SetMaxDistance(double d)
@@ -174,6 +174,6 @@ void vtkBEStreamtubesRepresentation::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "TubeRadius: " << this->GetTubeRadius() << "\n";
   os << indent << "OutlineWidth: " << this->GetOutlineWidth() << "\n";
   os << indent << "ColorCoding: " << this->GetColorCoding() << "\n";
-  os << indent << "ExactDepth: " << this->GetExactDepth() << "\n";
+  os << indent << "DepthMode: " << this->GetDepthMode() << "\n";
   os << indent << "MaxDistance: " << this->GetMaxDistance() << "\n";
 }

@@ -46,10 +46,9 @@ public:
   ///@}
 
   ///@{
-  /// Per-fragment depth of the ray-cast surface instead of the folded strip's (see
-  /// vtkBEStreamtubesMapper). Default off.
-  void SetExactDepth(bool on);
-  bool GetExactDepth();
+  /// vtkBEStreamtubesMapper::DepthModes: 0 automatic (default), 1 folded strip, 2 exact.
+  void SetDepthMode(int m);
+  int GetDepthMode();
   ///@}
 
   ///@{

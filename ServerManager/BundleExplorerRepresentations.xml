@@ -65,18 +65,26 @@
         </Documentation>
       </IntVectorProperty>
 
-      <IntVectorProperty name="ExactDepth"
-                         command="SetExactDepth"
+      <IntVectorProperty name="DepthMode"
+                         command="SetDepthMode"
                          number_of_elements="1"
                          default_values="0">
-        <BooleanDomain name="bool" />
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Automatic" />
+          <Entry value="1" text="Folded Strip" />
+          <Entry value="2" text="Exact" />
+        </EnumerationDomain>
         <Documentation>
-          Depth of the tubes' round surface per fragment, from the ray cast (exact). Off (the
-          default): the depth of the tube's strip, folded towards the viewer onto the tube
-          (within 0.074 radii of the round surface, so intersections show faint corners), which
-          lets the GPU skip hidden fragments before shading them: exact depth makes dense
-          bundles slower, most on software rendering (Mesa llvmpipe; Representations/README.md
-          has the measurements).
+          How the tubes' fragments get the depth of their round surface (so tubes cut through
+          each other and through surfaces correctly). "Folded Strip": the tube's strip is
+          folded towards the viewer onto the tube (within 0.074 radii of the round surface,
+          0.207 for tubes under 4 pixels in radius), which lets the GPU skip hidden fragments
+          before shading them; where wide tubes cut through each other the curves show faint
+          corners. "Exact": the ray cast's depth per fragment; dense bundles render slower,
+          most on software rendering (Mesa llvmpipe: about twice the frame time).
+          "Automatic" (default): the folded strip while the tubes are under 4 pixels in radius
+          at the centre of the data (the error is then under a pixel), exact depth for wider
+          ones. Representations/README.md has the measurements.
         </Documentation>
       </IntVectorProperty>
 
@@ -147,7 +155,7 @@
             <Property name="OutlineWidth" />
             <Property name="ColorCoding" />
             <Property name="MaxDistance" />
-            <Property name="ExactDepth" panel_visibility="advanced" />
+            <Property name="DepthMode" panel_visibility="advanced" />
             <Property name="ISMIArrayName" panel_visibility="advanced" />
             <Property name="DistanceArrayName" panel_visibility="advanced" />
             <Hints>
@@ -185,7 +193,7 @@
             <Property name="OutlineWidth" />
             <Property name="ColorCoding" />
             <Property name="MaxDistance" />
-            <Property name="ExactDepth" panel_visibility="advanced" />
+            <Property name="DepthMode" panel_visibility="advanced" />
             <Property name="ISMIArrayName" panel_visibility="advanced" />
             <Property name="DistanceArrayName" panel_visibility="advanced" />
             <Hints>

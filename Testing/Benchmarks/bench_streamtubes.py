@@ -6,8 +6,9 @@ are not mixed up) on the same display, 1024x1024 by default:
   streamtubes  this plugin's "Streamtubes" representation (TubeRadius r, outline on)
   linestubes   "Surface" with Render Lines As Tubes (LineWidth = the tubes' width in pixels)
   tubefilter   ParaView's Tube filter (12 sides, radius r) shown as "Surface"
-  exactdepth   (only when named in --routes) "Streamtubes" with ExactDepth on: the ray cast's
-               depth per fragment instead of the folded strip's
+  exactdepth   (only when named in --routes) "Streamtubes" with DepthMode "Exact": the ray
+               cast's depth per fragment (the streamtubes route keeps the default, Automatic,
+               which folds tubes this thin)
 
 Cases (seeded, smooth bundle-like fibers in a ~100 mm box, r = 0.3 mm, about 5 px wide on
 screen): "50k" = 50,000 fibers x 100 points (4.95M segments) and "1M" = 10,000 fibers x 101
@@ -94,6 +95,13 @@ def tube_points(case):
     return n * m * 12
 
 
+def set_camera(view):
+    view.CameraPosition = [60, -140, 90]
+    view.CameraFocalPoint = [0, 0, 0]
+    view.CameraViewUp = [0, 0, 1]
+    view.CameraViewAngle = 30
+
+
 def setup(args, routes):
     """The case's fibers and one view with a display per route (all hidden)."""
     import math
@@ -114,10 +122,7 @@ def setup(args, routes):
     except AttributeError:
         pass
     view.Background = [0.1, 0.1, 0.12]
-    view.CameraPosition = [60, -140, 90]
-    view.CameraFocalPoint = [0, 0, 0]
-    view.CameraViewUp = [0, 0, 1]
-    view.CameraViewAngle = 30
+    set_camera(view)
     # the tubes' width in pixels at the focal distance, for Render Lines As Tubes
     dist = math.sqrt(60 ** 2 + 140 ** 2 + 90 ** 2)
     px_per_mm = args.size / (2 * dist * math.tan(math.radians(15)))
@@ -133,7 +138,8 @@ def setup(args, routes):
             d.SetRepresentationType("Streamtubes")
             d.TubeRadius = args.radius
             d.OutlineWidth = 0.15
-            d.ExactDepth = 1 if route == "exactdepth" else 0
+            if route == "exactdepth":
+                d.DepthMode = "Exact"
         elif route == "linestubes":
             d = Show(PassArrays(Input=src), view)
             d.SetRepresentationType("Surface")
@@ -216,7 +222,8 @@ def worker_memory(args):
         d = Show(PassArrays(Input=src), view)
         d.SetRepresentationType("Streamtubes")
         d.TubeRadius = args.radius
-        d.ExactDepth = 1 if args.route == "exactdepth" else 0
+        if args.route == "exactdepth":
+            d.DepthMode = "Exact"
     elif args.route == "linestubes":
         d = Show(PassArrays(Input=src), view)
         d.SetRepresentationType("Surface")
@@ -230,6 +237,13 @@ def worker_memory(args):
         d = Show(t, view)
         d.SetRepresentationType("Surface")
     d.ColorArrayName = [None, ""]
+    if args.route == "streamtubes":
+        # Show() of this view's first display reset its camera to the data, closer than the
+        # timed view: there Automatic would take exact depth, while the timed view folds these
+        # tubes, so the memory is measured for the fold. (With the timed camera instead, every
+        # route's RSS grows far more, llvmpipe's scene memory: 1M case +1005 / +699 / +3209 MB
+        # for Streamtubes / Lines As Tubes / Tube filter; the buffers do not change.)
+        d.DepthMode = "Folded Strip"
     timed_frame(view)
     timed_frame(view)
     rss1 = rss_mb()
@@ -329,7 +343,7 @@ def main():
                      1e3 * t["first_s"], mem["rss_mb"], mem["buffers_mb"]))
         st = timing["routes"].get("streamtubes")
         labels = {"streamtubes": "Streamtubes", "linestubes": "Render Lines As Tubes",
-                  "tubefilter": "Tube filter (12 sides)", "exactdepth": "Streamtubes, ExactDepth"}
+                  "tubefilter": "Tube filter (12 sides)", "exactdepth": "Streamtubes, DepthMode Exactepth"}
         sides = {r: bejson.side(labels[r], seconds=timing["routes"][r]["median_s"], peak_mb=memory[r]["rss_mb"],
                                 buffers_mb=memory[r]["buffers_mb"],
                                 detail="median of %d frames" % timing["routes"][r]["frames"]) for r in routes}
@@ -366,7 +380,7 @@ def main():
             print("  buffers     streamtubes / tube filter      %.3f  (target <= 0.2: %s)" % (rb, rb <= 0.2))
             ok = ok and rt <= 0.5 and rm <= 0.2 and rb <= 0.2
         if "exactdepth" in routes:
-            print("  frame time  exact depth / streamtubes      %.3f  (ExactDepth on / off; no target)"
+            print("  frame time  exact depth / streamtubes      %.3f  (DepthMode Exact / default; no target)"
                   % (timing["routes"]["exactdepth"]["median_s"] / st["median_s"]))
         if "linestubes" in routes:
             rl = st["median_s"] / timing["routes"]["linestubes"]["median_s"]

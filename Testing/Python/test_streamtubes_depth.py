@@ -1,14 +1,15 @@
 """Depth of the "Streamtubes" surface, read back from the depth buffer (pvpython, builtin).
 
 1. A straight tube of radius R seen side-on in parallel projection: the depth at each pixel
-   against the round profile sqrt(R^2 - y^2) in front of the axis. ExactDepth (the ray-cast
-   hit's depth per fragment) within 0.01 R; the default folded strip within 0.085 R (its
+   against the round profile sqrt(R^2 - y^2) in front of the axis. DepthMode "Exact" (the
+   ray-cast hit's depth per fragment) within 0.01 R; "Folded Strip" within 0.085 R (its
    5-column profile fits within 0.074 R) at 50 px per radius, and within 0.22 R at 3 px per
-   radius (3 columns below 4 px: 0.207 R).
+   radius (3 columns below 4 px: 0.207 R). "Automatic" (the default) gives exactly the exact
+   buffer at 50 px per radius and the folded one at 3 px.
 2. A tube tilted 50 degrees towards the eye, in perspective, crossed by a second tube, with
    their caps in view: every drawn pixel's point (its ray at the depth read back) against the
    true surface (two capsules). Exact within 0.01 R; folded within 0.3 R, 0.06 R on average.
-3. Both modes draw the same pixels, and ExactDepth re-executes nothing.
+3. Both modes draw the same pixels, and DepthMode re-executes nothing.
 """
 import builtins
 import math
@@ -68,7 +69,8 @@ d = Show(tube, view)
 d.SetRepresentationType("Streamtubes")
 d.ColorArrayName = [None, ""]
 d.TubeRadius = R
-betest.check(d.ExactDepth == 0, "ExactDepth default %s" % d.ExactDepth)
+betest.check(d.DepthMode == "Automatic", "DepthMode default %s" % d.DepthMode)
+MODES = {0: "Folded Strip", 1: "Exact"}
 view.CameraPosition = [0.0, 0.0, 20.0]
 view.CameraFocalPoint = [0.0, 0.0, 0.0]
 view.CameraViewUp = [0.0, 1.0, 0.0]
@@ -98,27 +100,37 @@ def profile_errors(ze, scale):
 
 
 # 50 px per radius: the 5-column fold (0.074 R); 3 px: tubes under 4 px in radius get 3
-# columns (0.207 R)
+# columns (0.207 R). "Automatic" must give the exact buffer at 50 px and the folded one at 3.
 for scale, folded_limit, folded_mean, min_pixels in ((3.0, 0.085, 0.05, 1000), (50.0, 0.22, 0.15, 50)):
     view.CameraParallelScale = scale
+    buffers = {}
     for mode in (0, 1):
-        d.ExactDepth = mode
+        d.DepthMode = MODES[mode]
         ze = depth_buffer(view)
+        buffers[mode] = ze
         err, drawn = profile_errors(ze, scale)
         worst, mean = float(np.abs(err).max()), float(np.abs(err).mean())
         limit = 0.01 if mode else folded_limit
-        print("side-on, %.0f px per R, ExactDepth %d: %d pixels, |depth - round profile| max %.4f R, "
-              "mean %.4f R (limit %.3f R), covered %.3f" % (H / (2.0 * scale), mode, err.size, worst,
-                                                            mean, limit, drawn), flush=True)
+        print("side-on, %.0f px per R, %s: %d pixels, |depth - round profile| max %.4f R, "
+              "mean %.4f R (limit %.3f R), covered %.3f" % (H / (2.0 * scale), MODES[mode], err.size,
+                                                            worst, mean, limit, drawn), flush=True)
         betest.check(err.size >= min_pixels and drawn > 0.999,
                      "side-on: tube not drawn (%d pixels, %.3f)" % (err.size, drawn))
-        betest.check(worst <= limit * R, "side-on, ExactDepth %d: depth off the round profile by "
-                     "%.4f R (limit %.3f R)" % (mode, worst, limit))
+        betest.check(worst <= limit * R, "side-on, %s: depth off the round profile by "
+                     "%.4f R (limit %.3f R)" % (MODES[mode], worst, limit))
         if not mode:
             betest.check(mean <= folded_mean * R, "side-on folded: mean error %.4f R" % mean)
+    d.DepthMode = "Automatic"
+    auto = depth_buffer(view)
+    want = 1 if H / (2.0 * scale) > 4.0 else 0
+    same = {m: float(np.nanmax(np.abs(auto - buffers[m]))) for m in (0, 1)}
+    print("side-on, %.0f px per R, Automatic: max |difference| from Folded Strip %.2e, from Exact "
+          "%.2e (expected: %s)" % (H / (2.0 * scale), same[0], same[1], MODES[want]), flush=True)
+    betest.check(same[want] < 1e-6 and same[1 - want] > 1e-3,
+                 "Automatic at %.0f px per radius did not take %s" % (H / (2.0 * scale), MODES[want]))
 betest.check(rep.GetRenderedDataObject(0).GetMTime() == gtime and
              tube.GetDataInformation().DataInformation.GetMTime() == stime,
-             "ExactDepth re-executed the pipeline")
+             "DepthMode re-executed the pipeline")
 Hide(tube, view)
 Delete(tube)
 Delete(view)
@@ -175,17 +187,17 @@ def surface_distance(ze):
 
 
 for mode, limit, mean_limit in ((1, 0.01, 0.005), (0, 0.3, 0.06)):
-    d.ExactDepth = mode
+    d.DepthMode = MODES[mode]
     ze = depth_buffer(view)
     drawn = np.isfinite(ze)
     g = surface_distance(ze)[drawn]
-    print("tilted, ExactDepth %d: %d pixels, distance of the depth's point from the surface: "
+    print("tilted, %s: %d pixels, distance of the depth's point from the surface: "
           "max %.4f R, 99th percentile %.4f R, mean %.4f R (limits %.2f, mean %.3f)"
-          % (mode, drawn.sum(), g.max(), np.percentile(g, 99), g.mean(), limit, mean_limit), flush=True)
+          % (MODES[mode], drawn.sum(), g.max(), np.percentile(g, 99), g.mean(), limit, mean_limit), flush=True)
     betest.check(drawn.sum() > 5000, "tilted: too few pixels (%d)" % drawn.sum())
     betest.check(g.max() <= limit * R and g.mean() <= mean_limit * R,
-                 "tilted, ExactDepth %d: the depth's points lie up to %.4f R (mean %.4f R) off the "
-                 "surface" % (mode, g.max(), g.mean()))
+                 "tilted, %s: the depth's points lie up to %.4f R (mean %.4f R) off the "
+                 "surface" % (MODES[mode], g.max(), g.mean()))
     if mode:
         exact_drawn = drawn
     else:

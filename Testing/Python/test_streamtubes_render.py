@@ -17,8 +17,9 @@ Scenes (ProgrammableSource, so they are generated where the data lives, also on 
               round cap), an S-curve whose middle points at the eye, a hook with one segment
               along the ray (a round cross-section between two side segments): no flips
   crossing    two layers of tubes at the same depth, crossing through each other, and an
-              opaque sphere (a stand-in hull) cutting through tubes: the folded strip's depth
-  crossing_exact  the same with ExactDepth (the ray cast's depth per fragment)
+              opaque sphere (a stand-in hull) cutting through tubes: DepthMode "Folded Strip"
+  crossing_exact  the same with DepthMode "Exact" (the ray cast's depth per fragment; the
+              scene's tubes are wide enough that "Automatic" takes that too)
   outline     the bundle with OutlineWidth 0 (off) and thin tubes, parallel projection
 
 Used as a module by test_streamtubes.py (scenes and cameras).
@@ -212,7 +213,7 @@ def show_scene(name, view):
         return d
     if name in ("crossing", "crossing_exact"):
         d = Show(fibers("crossing"), view)
-        d.ExactDepth = 1 if name == "crossing_exact" else 0
+        d.DepthMode = "Exact" if name == "crossing_exact" else "Folded Strip"
         d.SetRepresentationType("Streamtubes")
         d.ColorArrayName = [None, ""]
         d.ColorCoding = "Direction"
