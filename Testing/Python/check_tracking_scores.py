@@ -260,36 +260,27 @@ for source, snr in [(a, b) for a in args.sources for b in args.snrs]:
             rows.append((tag, label, score(fibers_of(trk), dims, h, origin, bundle, args.seeds)))
             Delete(trk)
             Delete(model)
-        if args.ours_only:
-            for r in rows[first:]:
-                print("%-18s %-18s %s" % (r[0], r[1], r[2]), flush=True)
-            Delete(mask)
-            Delete(seedsrc)
-            if ph is not geo:
-                Delete(ph)
-            Delete(geo)
-            continue
+        if not args.ours_only:  # the peers: MRtrix (dwi2fod csd + tckgen SD_STREAM) and DIPY
+            scheme = ["dw_scheme: %.9g,%.9g,%.9g,%g" % (g[0], g[1], g[2], b) for g, b in zip(bvecs, bvals)]
+            write_mif(P("dwi.mif"), dwi, dwi.shape[1], dims, h, origin, scheme)
+            write_mif(P("wm.mif"), wm, 1, dims, h, origin)
+            q = lambda c: subprocess.run(c + " -quiet -force -nthreads 2", shell=True, check=True,  # noqa: E731
+                                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                         env=dict(os.environ, MRTRIX_RNG_SEED="1"))
+            q("dwi2response fa %s %s -mask %s" % (P("dwi.mif"), P("resp.txt"), P("wm.mif")))
+            q("dwi2fod csd %s %s %s -mask %s" % (P("dwi.mif"), P("resp.txt"), P("fod.mif"), P("wm.mif")))
+            q("tckgen %s %s -algorithm SD_STREAM -seed_sphere %g,%g,%g,%g -seeds %d -select 0 -step %g -angle %g "
+              "-minlength %g -maxlength %g -cutoff 0.1 -mask %s" % (P("fod.mif"), P("sd.tck"), *CENTER, args.radius,
+                                                                   args.seeds, STEP, ANGLE, MINLEN, MAXLEN, P("wm.mif")))
+            rows.append((tag, "MRtrix SD_STREAM", score(read_tck(P("sd.tck")), dims, h, origin, bundle, args.seeds)))
 
-        scheme = ["dw_scheme: %.9g,%.9g,%.9g,%g" % (g[0], g[1], g[2], b) for g, b in zip(bvecs, bvals)]
-        write_mif(P("dwi.mif"), dwi, dwi.shape[1], dims, h, origin, scheme)
-        write_mif(P("wm.mif"), wm, 1, dims, h, origin)
-        q = lambda c: subprocess.run(c + " -quiet -force -nthreads 2", shell=True, check=True,  # noqa: E731
-                                     stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                                     env=dict(os.environ, MRTRIX_RNG_SEED="1"))
-        q("dwi2response fa %s %s -mask %s" % (P("dwi.mif"), P("resp.txt"), P("wm.mif")))
-        q("dwi2fod csd %s %s %s -mask %s" % (P("dwi.mif"), P("resp.txt"), P("fod.mif"), P("wm.mif")))
-        q("tckgen %s %s -algorithm SD_STREAM -seed_sphere %g,%g,%g,%g -seeds %d -select 0 -step %g -angle %g "
-          "-minlength %g -maxlength %g -cutoff 0.1 -mask %s" % (P("fod.mif"), P("sd.tck"), *CENTER, args.radius,
-                                                               args.seeds, STEP, ANGLE, MINLEN, MAXLEN, P("wm.mif")))
-        rows.append((tag, "MRtrix SD_STREAM", score(read_tck(P("sd.tck")), dims, h, origin, bundle, args.seeds)))
-
-        np.savez(P("dipy_in.npz"), dims=np.array(dims), h=h, origin=origin, dwi=dwi, wm=wm, bvals=bvals, bvecs=bvecs,
-                 seeds=seeds, angle=ANGLE, step=STEP, maxlen=MAXLEN)
-        subprocess.run(["/usr/bin/python3", "-c", DIPY_CHILD, work], check=True,
-                       env=dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1"))
-        z = np.load(P("dipy_out.npz"))
-        rows.append((tag, "DIPY deterministic", score(from_offsets(z["pts"], z["off"]), dims, h, origin, bundle,
-                                                       args.seeds)))
+            np.savez(P("dipy_in.npz"), dims=np.array(dims), h=h, origin=origin, dwi=dwi, wm=wm, bvals=bvals, bvecs=bvecs,
+                     seeds=seeds, angle=ANGLE, step=STEP, maxlen=MAXLEN)
+            subprocess.run(["/usr/bin/python3", "-c", DIPY_CHILD, work], check=True,
+                           env=dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1"))
+            z = np.load(P("dipy_out.npz"))
+            rows.append((tag, "DIPY deterministic", score(from_offsets(z["pts"], z["off"]), dims, h, origin, bundle,
+                                                           args.seeds)))
         for r in rows[first:]:
             print("%-18s %-18s %s" % (r[0], r[1], r[2]), flush=True)
         Delete(mask)
