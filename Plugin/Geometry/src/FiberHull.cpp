@@ -131,6 +131,7 @@ void smoothSurface(TriangleMesh& m, const FiberHullParams& p, const openvdb::Flo
   }
   const VertexAdjacency adj = vertexAdjacency(n, m.triangles);
   const std::vector<std::array<int64_t, 2>> edgePairs = edgeTrianglePairs(m);
+  prog.stage("adjacency");
   std::vector<float> pos = m.points, next(pos.size());
   std::vector<float> phi, phiNext;
   const double h = obstacle ? obstacle->voxelSize()[0] : 1.0;
@@ -223,6 +224,7 @@ void smoothSurface(TriangleMesh& m, const FiberHullParams& p, const openvdb::Flo
   // Smoothing moves are checked locally (folds); sheets that pass through each other further
   // apart are caught here: the vertices around intersecting triangles go back to where the
   // extraction put them (which intersects nowhere) until nothing intersects.
+  prog.stage("smoothing passes");
   const std::vector<float> original = m.points;
   m.points = std::move(pos);
   for (int round = 0; round < 20; ++round) {
@@ -260,6 +262,7 @@ FiberHullResult computeFiberHull(
   }
   const FiberHullParams p = resolveHullParams(fibers, params, res.warnings);
   res.voxelSize = p.voxelSize;
+  prog.stage("check parameters");
   res.fiberRadius = p.fiberRadius;
 
   std::map<int32_t, std::vector<int64_t>> groups;
@@ -347,7 +350,7 @@ FiberHullResult computeFiberHull(
 
     range(0.65, 0.98);
     smoothSurface(m, p, p.keepOutsideFibers ? vol.fiberSdf.get() : nullptr, prog);
-    prog.stage("smoothing");
+    prog.stage("self-intersection repair");
     computePointNormals(m);
     prog.stage("normals");
 

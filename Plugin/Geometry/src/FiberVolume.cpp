@@ -23,11 +23,13 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <sstream>
+#include <unordered_map>
 
 namespace be {
 namespace detail {
@@ -112,9 +114,157 @@ void stampSegment(Acc& acc, uint32_t s, const double* a, const double* b)
   }
 }
 
+struct CoordHash {
+  size_t operator()(const openvdb::Coord& c) const
+  {
+    return size_t(uint32_t(c[0])) * 73856093u ^ size_t(uint32_t(c[1])) * 19349663u ^ size_t(uint32_t(c[2])) * 83492791u;
+  }
+};
+
 openvdb::math::Transform::Ptr gridTransform(double h)
 {
   return openvdb::math::Transform::createLinearTransform(h);
+}
+
+/// Closest-segment propagation (Jacobi: every iteration reads the previous one's values).
+/// A voxel takes the closest of the segments its 26 neighbours hold. Only neighbours whose
+/// value changed in the previous iteration can offer anything new (the others were weighed
+/// when they last changed), so an iteration visits the leaves next to a change and, in them,
+/// weighs only the changed neighbours: the same result as weighing all 26 every time, with
+/// work that shrinks to the moving front (the band's outer layers) after the first passes.
+void sweepClosestSegments(PackedTree& tree, const Segments& seg, int maxIterations, Progress& prog)
+{
+  using LeafT = PackedTree::LeafNodeType;
+  using Mask = std::array<uint64_t, LeafT::SIZE / 64>;
+  openvdb::tree::LeafManager<PackedTree> mgr(tree, 1);
+  const size_t n = mgr.leafCount();
+  if (n == 0) {
+    return;
+  }
+  // the 27 leaves around each leaf (itself included), -1 where there is none
+  std::unordered_map<openvdb::Coord, int32_t, CoordHash> index;
+  index.reserve(n);
+  for (size_t i = 0; i < n; ++i) {
+    index.emplace(mgr.leaf(i).origin(), int32_t(i));
+  }
+  std::vector<std::array<int32_t, 27>> around(n);
+  for (size_t i = 0; i < n; ++i) {
+    const openvdb::Coord o = mgr.leaf(i).origin();
+    for (int k = 0; k < 27; ++k) {
+      const auto it = index.find(o + openvdb::Coord(LeafT::DIM * (k / 9 - 1), LeafT::DIM * (k / 3 % 3 - 1), LeafT::DIM * (k % 3 - 1)));
+      around[i][size_t(k)] = it == index.end() ? -1 : it->second;
+    }
+  }
+  index.clear();
+  // changed[i]: voxels of leaf i whose value changed in the previous iteration; at the start
+  // the stamped voxels (every value there is)
+  std::vector<Mask> changed(n), next(n);
+  std::vector<char> anyChanged(n, 0), anyNext(n, 0);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 16), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t i = r.begin(); i < r.end(); ++i) {
+      Mask m{};
+      for (auto it = mgr.leaf(i).cbeginValueOn(); it; ++it) {
+        if (*it != kNone) {
+          m[it.pos() >> 6] |= uint64_t(1) << (it.pos() & 63);
+        }
+      }
+      changed[i] = m;
+      anyChanged[i] = std::any_of(m.begin(), m.end(), [](uint64_t b) { return b != 0; });
+    }
+  });
+  for (int iter = 0; iter < maxIterations; ++iter) {
+    mgr.syncAllBuffers();
+    std::atomic<size_t> total{ 0 };
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4), [&](const tbb::blocked_range<size_t>& r) {
+      if (prog.aborted()) {
+        return;
+      }
+      int64_t pad[10][10][10];
+      bool flag[10][10][10];
+      size_t ch = 0;
+      for (size_t i = r.begin(); i < r.end(); ++i) {
+        next[i] = Mask{};
+        anyNext[i] = 0;
+        const auto& nb = around[i];
+        bool near = false;
+        for (int k = 0; k < 27 && !near; ++k) {
+          near = nb[size_t(k)] >= 0 && anyChanged[size_t(nb[size_t(k)])];
+        }
+        if (!near) {
+          continue;
+        }
+        for (int x = -1; x <= 8; ++x) {
+          for (int y = -1; y <= 8; ++y) {
+            for (int z = -1; z <= 8; ++z) {
+              const int k = ((x >> 3) + 1) * 9 + ((y >> 3) + 1) * 3 + ((z >> 3) + 1);
+              const int32_t li = nb[size_t(k)];
+              const openvdb::Index off = openvdb::Index(((x & 7) << 6) | ((y & 7) << 3) | (z & 7));
+              if (li < 0) {
+                pad[x + 1][y + 1][z + 1] = kNone;
+                flag[x + 1][y + 1][z + 1] = false;
+              } else {
+                pad[x + 1][y + 1][z + 1] = mgr.leaf(size_t(li)).getValue(off);
+                flag[x + 1][y + 1][z + 1] = (changed[size_t(li)][off >> 6] >> (off & 63)) & 1u;
+              }
+            }
+          }
+        }
+        const LeafT& L = mgr.leaf(i);
+        int64_t* aux = mgr.getBuffer(i, 1).data();
+        Mask& out = next[i];
+        for (auto it = L.cbeginValueOn(); it; ++it) {
+          const openvdb::Coord c = it.getCoord();
+          const openvdb::Index pos = it.pos();
+          const int x = int(pos >> 6) + 1, y = int((pos >> 3) & 7) + 1, z = int(pos & 7) + 1;
+          const int64_t cur = pad[x][y][z];
+          int64_t best = cur;
+          uint32_t seen[27];
+          int ns = 0;
+          if (cur != kNone) {
+            seen[ns++] = idOf(cur);
+          }
+          for (int dx = -1; dx <= 1; ++dx) {
+            for (int dy = -1; dy <= 1; ++dy) {
+              for (int dz = -1; dz <= 1; ++dz) {
+                if (!flag[x + dx][y + dy][z + dz]) {
+                  continue;
+                }
+                const int64_t nv = pad[x + dx][y + dy][z + dz];
+                if (nv == kNone) {
+                  continue;
+                }
+                const uint32_t id = idOf(nv);
+                bool dup = false;
+                for (int q = 0; q < ns && !dup; ++q) {
+                  dup = seen[q] == id;
+                }
+                if (dup) {
+                  continue;
+                }
+                seen[ns++] = id;
+                best = std::min(best, pack(seg.dist2(c, id), id));
+              }
+            }
+          }
+          if (best != cur) {
+            aux[pos] = best;
+            out[pos >> 6] |= uint64_t(1) << (pos & 63);
+            anyNext[i] = 1;
+            ++ch;
+          }
+        }
+      }
+      total += ch;
+    });
+    prog.check();
+    mgr.swapLeafBuffer(1);
+    changed.swap(next);
+    anyChanged.swap(anyNext);
+    prog.report(0.35 + 0.3 * double(iter + 1) / double(maxIterations));
+    if (total == 0) {
+      break;
+    }
+  }
 }
 
 } // namespace
@@ -199,7 +349,37 @@ FiberVolume rasterizeFibers(const FiberView& fibers, const std::vector<int64_t>&
   if (fibers.numVertices() >= size_t(std::numeric_limits<uint32_t>::max())) {
     throw GeometryError("more than 2^32 fiber points");
   }
-  auto fiberAt = [&](size_t i) { return fiberIds.empty() ? int64_t(i) : fiberIds[i]; };
+  // Fibers in a spatially coherent order (Morton code of their middle point's leaf): each
+  // thread then stamps a compact region, and consecutive fibers hit the same cached leaves.
+  // The stamped minimum does not depend on the order.
+  std::vector<int64_t> order(nfib);
+  {
+    std::vector<std::pair<uint64_t, int64_t>> keyed(nfib);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, nfib, 1024), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t i = r.begin(); i < r.end(); ++i) {
+        const int64_t f = fiberIds.empty() ? int64_t(i) : fiberIds[i];
+        const float* q = fibers.vertex(size_t((fibers.offsets[f] + fibers.offsets[f + 1]) / 2));
+        uint64_t key = 0;
+        if (finite3(q)) {
+          for (int k = 0; k < 3; ++k) {
+            // leaf (8 voxels) coordinates, offset into 21 bits per axis
+            const double g = std::floor(double(q[k]) * invH / 8.0) + double(1 << 20);
+            const uint64_t u = uint64_t(std::min(std::max(g, 0.0), double((1 << 21) - 1)));
+            for (int b = 0; b < 21; ++b) {
+              key |= ((u >> b) & 1u) << (3 * b + k);
+            }
+          }
+        }
+        keyed[i] = { key, f };
+      }
+    });
+    std::sort(keyed.begin(), keyed.end());
+    for (size_t i = 0; i < nfib; ++i) {
+      order[i] = keyed[i].second;
+    }
+  }
+  auto fiberAt = [&](size_t i) { return order[i]; };
+  prog.stage("order fibers");
 
   // --- stamp the segments (parallel, one tree per thread) ---------------------------------
   Segments seg{ fibers, invH, std::vector<uint64_t>(fibers.numVertices() / 64 + 1, 0) };
@@ -300,78 +480,7 @@ FiberVolume rasterizeFibers(const FiberView& fibers, const std::vector<int64_t>&
   prog.check();
   prog.stage("dilate band");
   out.activeVoxels = size_t(packed->activeVoxelCount());
-  {
-    using LeafT = PackedTree::LeafNodeType;
-    openvdb::tree::LeafManager<PackedTree> mgr(*packed, 1);
-    for (int iter = 0; iter < layers + 2; ++iter) {
-      mgr.syncAllBuffers();
-      std::atomic<size_t> changed{ 0 };
-      tbb::parallel_for(mgr.leafRange(8), [&](const openvdb::tree::LeafManager<PackedTree>::LeafRange& r) {
-        if (prog.aborted()) {
-          return;
-        }
-        openvdb::tree::ValueAccessor<const PackedTree> acc(*packed);
-        int64_t pad[10][10][10];
-        size_t ch = 0;
-        for (auto leaf = r.begin(); leaf; ++leaf) {
-          const LeafT& L = *leaf;
-          const openvdb::Coord o = L.origin();
-          for (int x = -1; x <= 8; ++x) {
-            for (int y = -1; y <= 8; ++y) {
-              for (int z = -1; z <= 8; ++z) {
-                const bool in = x >= 0 && x < 8 && y >= 0 && y < 8 && z >= 0 && z < 8;
-                pad[x + 1][y + 1][z + 1] = in ? L.getValue(LeafT::coordToOffset(o + openvdb::Coord(x, y, z)))
-                                              : acc.getValue(o + openvdb::Coord(x, y, z));
-              }
-            }
-          }
-          int64_t* aux = leaf.buffer(1).data();
-          for (auto it = L.cbeginValueOn(); it; ++it) {
-            const openvdb::Coord c = it.getCoord();
-            const int x = c[0] - o[0] + 1, y = c[1] - o[1] + 1, z = c[2] - o[2] + 1;
-            const int64_t cur = pad[x][y][z];
-            int64_t best = cur;
-            uint32_t seen[27];
-            int ns = 0;
-            if (cur != kNone) {
-              seen[ns++] = idOf(cur);
-            }
-            for (int dx = -1; dx <= 1; ++dx) {
-              for (int dy = -1; dy <= 1; ++dy) {
-                for (int dz = -1; dz <= 1; ++dz) {
-                  const int64_t nv = pad[x + dx][y + dy][z + dz];
-                  if (nv == kNone) {
-                    continue;
-                  }
-                  const uint32_t id = idOf(nv);
-                  bool dup = false;
-                  for (int q = 0; q < ns && !dup; ++q) {
-                    dup = seen[q] == id;
-                  }
-                  if (dup) {
-                    continue;
-                  }
-                  seen[ns++] = id;
-                  const int64_t cand = pack(seg.dist2(c, id), id);
-                  best = std::min(best, cand);
-                }
-              }
-            }
-            if (best != cur) {
-              aux[it.pos()] = best;
-              ++ch;
-            }
-          }
-        }
-        changed += ch;
-      });
-      mgr.swapLeafBuffer(1);
-      prog.report(0.35 + 0.3 * double(iter + 1) / double(layers + 2));
-      if (changed == 0) {
-        break;
-      }
-    }
-  }
+  sweepClosestSegments(*packed, seg, layers + 2, prog);
   prog.check();
   prog.stage("closest-segment sweeps");
 

@@ -7,6 +7,10 @@
 #include <numeric>
 #include <unordered_map>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
 namespace be {
 namespace detail {
 
@@ -464,37 +468,60 @@ size_t countSelfIntersections(const TriangleMesh& m, size_t stopAfter, std::vect
         for (int64_t k = c0[2]; k <= c1[2]; ++k)
           entries.push_back({ key(i, j, k), uint32_t(t) });
   }
-  std::sort(entries.begin(), entries.end());
-  size_t found = 0;
-  for (size_t b = 0; b < entries.size();) {
-    size_t e = b + 1;
-    while (e < entries.size() && entries[e].first == entries[b].first) {
-      ++e;
+  tbb::parallel_sort(entries.begin(), entries.end());
+  // The cells are tested in parallel chunks, each stopping at stopAfter of its own; the chunks'
+  // pairs, joined in order and cut at stopAfter, are what one serial pass would find.
+  std::vector<size_t> cellStart;
+  for (size_t b = 0; b < entries.size(); ++b) {
+    if (b == 0 || entries[b].first != entries[b - 1].first) {
+      cellStart.push_back(b);
     }
-    for (size_t x = b; x < e; ++x) {
-      const int64_t* ta = &m.triangles[3 * size_t(entries[x].second)];
-      const D3 A[3] = { P(ta[0]), P(ta[1]), P(ta[2]) };
-      for (size_t y = x + 1; y < e; ++y) {
-        const int64_t* tb = &m.triangles[3 * size_t(entries[y].second)];
-        bool share = false;
-        for (int i = 0; i < 3 && !share; ++i) {
-          share = ta[i] == tb[0] || ta[i] == tb[1] || ta[i] == tb[2];
-        }
-        if (share) {
-          continue;
-        }
-        const D3 B[3] = { P(tb[0]), P(tb[1]), P(tb[2]) };
-        if (!separated(A, B)) {
-          if (pairs) {
-            pairs->push_back({ int64_t(entries[x].second), int64_t(entries[y].second) });
-          }
-          if (++found >= stopAfter) {
-            return found;
+  }
+  cellStart.push_back(entries.size());
+  const size_t ncell = cellStart.size() - 1;
+  const size_t grain = 4096;
+  const size_t nchunk = (ncell + grain - 1) / grain;
+  std::vector<std::vector<std::pair<int64_t, int64_t>>> chunkPairs(nchunk);
+  std::vector<size_t> chunkFound(nchunk, 0);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, nchunk, 1), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t ch = r.begin(); ch < r.end(); ++ch) {
+      size_t found = 0;
+      for (size_t cell = ch * grain; cell < std::min(ncell, (ch + 1) * grain) && found < stopAfter; ++cell) {
+        const size_t b = cellStart[cell], e = cellStart[cell + 1];
+        for (size_t x = b; x < e && found < stopAfter; ++x) {
+          const int64_t* ta = &m.triangles[3 * size_t(entries[x].second)];
+          const D3 A[3] = { P(ta[0]), P(ta[1]), P(ta[2]) };
+          for (size_t y = x + 1; y < e; ++y) {
+            const int64_t* tb = &m.triangles[3 * size_t(entries[y].second)];
+            bool share = false;
+            for (int i = 0; i < 3 && !share; ++i) {
+              share = ta[i] == tb[0] || ta[i] == tb[1] || ta[i] == tb[2];
+            }
+            if (share) {
+              continue;
+            }
+            const D3 B[3] = { P(tb[0]), P(tb[1]), P(tb[2]) };
+            if (!separated(A, B)) {
+              if (pairs) {
+                chunkPairs[ch].push_back({ int64_t(entries[x].second), int64_t(entries[y].second) });
+              }
+              if (++found >= stopAfter) {
+                break;
+              }
+            }
           }
         }
       }
+      chunkFound[ch] = found;
     }
-    b = e;
+  });
+  size_t found = 0;
+  for (size_t ch = 0; ch < nchunk && found < stopAfter; ++ch) {
+    const size_t take = std::min(chunkFound[ch], stopAfter - found);
+    if (pairs) {
+      pairs->insert(pairs->end(), chunkPairs[ch].begin(), chunkPairs[ch].begin() + std::ptrdiff_t(take));
+    }
+    found += take;
   }
   return found;
 }

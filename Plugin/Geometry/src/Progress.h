@@ -30,7 +30,17 @@ public:
       return;
     }
     const auto now = std::chrono::steady_clock::now();
-    std::fprintf(stderr, "[beGeometry] %-28s %8.3f s\n", name, std::chrono::duration<double>(now - last_).count());
+    // and, where /proc reports them, the resident and peak resident sizes
+    long rss = 0, hwm = 0;
+    if (FILE* f = std::fopen("/proc/self/status", "r")) {
+      char line[256];
+      while (std::fgets(line, sizeof line, f)) {
+        std::sscanf(line, "VmRSS: %ld", &rss);
+        std::sscanf(line, "VmHWM: %ld", &hwm);
+      }
+      std::fclose(f);
+    }
+    std::fprintf(stderr, "[beGeometry] %-28s %8.3f s  rss %7.1f MB hwm %7.1f MB\n", name, std::chrono::duration<double>(now - last_).count(), rss / 1024.0, hwm / 1024.0);
     last_ = now;
   }
 
