@@ -21,6 +21,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
 
 #include <algorithm>
 #include <array>
@@ -92,6 +93,14 @@ struct Segments {
   }
 };
 
+/// floor() for |x| < 2^31 (grid coordinates are checked to stay below 2^19), without the
+/// library call the baseline x86-64 target makes of std::floor.
+inline int floorInt(double x)
+{
+  const int i = int(x);
+  return i - (double(i) > x ? 1 : 0);
+}
+
 template <typename Acc>
 void stampSegment(Acc& acc, uint32_t s, const double* a, const double* b)
 {
@@ -101,8 +110,7 @@ void stampSegment(Acc& acc, uint32_t s, const double* a, const double* b)
   openvdb::Coord prev(std::numeric_limits<int>::max());
   for (int k = 0; k <= n; ++k) {
     const double t = double(k) / n;
-    const openvdb::Coord c(int(std::floor(a[0] + t * d[0] + 0.5)), int(std::floor(a[1] + t * d[1] + 0.5)),
-      int(std::floor(a[2] + t * d[2] + 0.5)));
+    const openvdb::Coord c(floorInt(a[0] + t * d[0] + 0.5), floorInt(a[1] + t * d[1] + 0.5), floorInt(a[2] + t * d[2] + 0.5));
     if (c == prev) {
       continue;
     }
@@ -132,11 +140,13 @@ openvdb::math::Transform::Ptr gridTransform(double h)
 /// when they last changed), so an iteration visits the leaves next to a change and, in them,
 /// weighs only the changed neighbours: the same result as weighing all 26 every time, with
 /// work that shrinks to the moving front (the band's outer layers) after the first passes.
+/// The new values wait in per-thread lists (a change is at most a sixth of the band per
+/// iteration, in the benchmark bundle) instead of a second value buffer for every leaf.
 void sweepClosestSegments(PackedTree& tree, const Segments& seg, int maxIterations, Progress& prog)
 {
   using LeafT = PackedTree::LeafNodeType;
   using Mask = std::array<uint64_t, LeafT::SIZE / 64>;
-  openvdb::tree::LeafManager<PackedTree> mgr(tree, 1);
+  openvdb::tree::LeafManager<PackedTree> mgr(tree);
   const size_t n = mgr.leafCount();
   if (n == 0) {
     return;
@@ -172,16 +182,23 @@ void sweepClosestSegments(PackedTree& tree, const Segments& seg, int maxIteratio
       anyChanged[i] = std::any_of(m.begin(), m.end(), [](uint64_t b) { return b != 0; });
     }
   });
+  struct Change {
+    uint32_t leaf;
+    uint32_t pos;
+    int64_t value;
+  };
+  tbb::enumerable_thread_specific<std::vector<Change>> changes;
   for (int iter = 0; iter < maxIterations; ++iter) {
-    mgr.syncAllBuffers();
-    std::atomic<size_t> total{ 0 };
+    for (auto& list : changes) {
+      list.clear();
+    }
     tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4), [&](const tbb::blocked_range<size_t>& r) {
       if (prog.aborted()) {
         return;
       }
       int64_t pad[10][10][10];
       bool flag[10][10][10];
-      size_t ch = 0;
+      std::vector<Change>& list = changes.local();
       for (size_t i = r.begin(); i < r.end(); ++i) {
         next[i] = Mask{};
         anyNext[i] = 0;
@@ -210,7 +227,6 @@ void sweepClosestSegments(PackedTree& tree, const Segments& seg, int maxIteratio
           }
         }
         const LeafT& L = mgr.leaf(i);
-        int64_t* aux = mgr.getBuffer(i, 1).data();
         Mask& out = next[i];
         for (auto it = L.cbeginValueOn(); it; ++it) {
           const openvdb::Coord c = it.getCoord();
@@ -247,17 +263,21 @@ void sweepClosestSegments(PackedTree& tree, const Segments& seg, int maxIteratio
             }
           }
           if (best != cur) {
-            aux[pos] = best;
+            list.push_back({ uint32_t(i), uint32_t(pos), best });
             out[pos >> 6] |= uint64_t(1) << (pos & 63);
             anyNext[i] = 1;
-            ++ch;
           }
         }
       }
-      total += ch;
     });
     prog.check();
-    mgr.swapLeafBuffer(1);
+    size_t total = 0;
+    for (const auto& list : changes) {
+      for (const Change& c : list) {
+        mgr.leaf(c.leaf).setValueOnly(openvdb::Index(c.pos), c.value);
+      }
+      total += list.size();
+    }
     changed.swap(next);
     anyChanged.swap(anyNext);
     prog.report(0.35 + 0.3 * double(iter + 1) / double(maxIterations));
@@ -394,6 +414,8 @@ FiberVolume rasterizeFibers(const FiberView& fibers, const std::vector<int64_t>&
   tbb::enumerable_thread_specific<std::unique_ptr<PackedTree>> trees(
     [] { return std::unique_ptr<PackedTree>(new PackedTree(kNone)); });
   std::atomic<size_t> done{ 0 };
+  // A static partition: each thread stamps one contiguous run of the ordered fibers, so the
+  // thread trees overlap only where their regions meet.
   tbb::parallel_for(tbb::blocked_range<size_t>(0, nfib, 64), [&](const tbb::blocked_range<size_t>& r) {
     if (prog.aborted()) {
       return;
@@ -401,6 +423,9 @@ FiberVolume rasterizeFibers(const FiberView& fibers, const std::vector<int64_t>&
     openvdb::tree::ValueAccessor<PackedTree> acc(*trees.local());
     size_t bad = 0, single = 0;
     for (size_t i = r.begin(); i < r.end(); ++i) {
+      if ((i & 255) == 0 && prog.aborted()) {
+        return;
+      }
       const int64_t f = fiberAt(i);
       const int64_t v0 = fibers.offsets[f], v1 = fibers.offsets[f + 1];
       double a[3], b[3];
@@ -429,7 +454,7 @@ FiberVolume rasterizeFibers(const FiberView& fibers, const std::vector<int64_t>&
     nonFinite += bad;
     singles += single;
     done += r.size();
-  });
+  }, tbb::static_partitioner());
   prog.report(0.3);
   prog.stage("stamp segments");
   if (nonFinite) {
@@ -446,17 +471,24 @@ FiberVolume rasterizeFibers(const FiberView& fibers, const std::vector<int64_t>&
       packed = std::move(t);
       continue;
     }
-    openvdb::tree::ValueAccessor<PackedTree> acc(*packed);
-    for (auto leaf = t->cbeginLeaf(); leaf; ++leaf) {
-      auto* dst = acc.touchLeaf(leaf->origin());
+    // Leaves only this thread touched move over; shared ones merge (the smaller value wins).
+    std::vector<PackedTree::LeafNodeType*> leaves;
+    t->stealNodes(leaves, kNone, false);
+    t.reset();
+    for (PackedTree::LeafNodeType* leaf : leaves) {
+      PackedTree::LeafNodeType* dst = packed->probeLeaf(leaf->origin());
+      if (!dst) {
+        packed->addLeaf(leaf);
+        continue;
+      }
       for (auto it = leaf->cbeginValueOn(); it; ++it) {
         const openvdb::Index i = it.pos();
         if (!dst->isValueOn(i) || *it < dst->getValue(i)) {
           dst->setValueOn(i, *it);
         }
       }
+      delete leaf;
     }
-    t.reset();
   }
   if (!packed || packed->empty()) {
     return out; // no finite fiber point
