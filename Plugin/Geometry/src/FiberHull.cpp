@@ -67,36 +67,43 @@ void triangleNormals(const TriangleMesh& m, const std::vector<float>& P, std::ve
 
 /// Undoes the moves of the vertices of triangles that turned over (normal rotated by more than
 /// 90 degrees) or that fold against a neighbour (dihedral sharper than 120 degrees and sharper
-/// than before), until none is left. Returns the number of vertex moves undone.
+/// than before), until none is left. n0 holds the triangle normals of `before` on entry and
+/// those of the final `after` on return (the next pass's `before`). Returns the number of
+/// vertex moves undone.
 size_t revertFolds(const TriangleMesh& m, const std::vector<std::array<int64_t, 2>>& edgePairs,
   const std::vector<float>& before, std::vector<float>& after, std::vector<float>* phiBefore,
-  std::vector<float>* phiAfter)
+  std::vector<float>* phiAfter, std::vector<float>& n0)
 {
   size_t reverted = 0;
-  std::vector<float> n0, n1;
-  triangleNormals(m, before, n0);
+  std::vector<float> n1;
+  const size_t nt = m.numTriangles();
+  std::vector<char> badTri(nt), badEdge(edgePairs.size());
   auto dot3 = [](const float* a, const float* b) { return double(a[0]) * b[0] + double(a[1]) * b[1] + double(a[2]) * b[2]; };
+  bool settled = false;
   for (int round = 0; round < 100; ++round) {
     triangleNormals(m, after, n1);
-    std::vector<char> badTri(m.numTriangles(), 0);
-    bool any = false;
-    for (size_t t = 0; t < m.numTriangles(); ++t) {
-      if (dot3(&n0[3 * t], &n1[3 * t]) <= 0) {
-        badTri[t] = 1;
-        any = true;
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, nt, 8192), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t t = r.begin(); t < r.end(); ++t) {
+        badTri[t] = dot3(&n0[3 * t], &n1[3 * t]) <= 0 ? 1 : 0;
+      }
+    });
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, edgePairs.size(), 8192), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t i = r.begin(); i < r.end(); ++i) {
+        const auto& e = edgePairs[i];
+        const double cNew = dot3(&n1[3 * size_t(e[0])], &n1[3 * size_t(e[1])]);
+        badEdge[i] = cNew < -0.5 && cNew < dot3(&n0[3 * size_t(e[0])], &n0[3 * size_t(e[1])]) - 1e-6 ? 1 : 0;
+      }
+    });
+    for (size_t i = 0; i < edgePairs.size(); ++i) {
+      if (badEdge[i]) {
+        badTri[size_t(edgePairs[i][0])] = badTri[size_t(edgePairs[i][1])] = 1;
       }
     }
-    for (const auto& e : edgePairs) {
-      const double cNew = dot3(&n1[3 * size_t(e[0])], &n1[3 * size_t(e[1])]);
-      if (cNew < -0.5 && cNew < dot3(&n0[3 * size_t(e[0])], &n0[3 * size_t(e[1])]) - 1e-6) {
-        badTri[size_t(e[0])] = badTri[size_t(e[1])] = 1;
-        any = true;
-      }
-    }
-    if (!any) {
+    if (std::find(badTri.begin(), badTri.end(), char(1)) == badTri.end()) {
+      settled = true;
       break;
     }
-    for (size_t t = 0; t < m.numTriangles(); ++t) {
+    for (size_t t = 0; t < nt; ++t) {
       if (!badTri[t]) {
         continue;
       }
@@ -112,6 +119,11 @@ size_t revertFolds(const TriangleMesh& m, const std::vector<std::array<int64_t, 
         ++reverted;
       }
     }
+  }
+  if (settled) {
+    n0.swap(n1);
+  } else {
+    triangleNormals(m, after, n0);
   }
   return reverted;
 }
@@ -152,6 +164,8 @@ void smoothSurface(TriangleMesh& m, const FiberHullParams& p, const openvdb::Flo
   if (p.smoothing == FiberHullParams::Smoothing::Taubin) {
     factors.push_back(mu);
   }
+  std::vector<float> normals; // of the triangles at pos
+  triangleNormals(m, pos, normals);
   for (int it = 0; it < p.smoothingIterations; ++it) {
     for (double f : factors) {
       tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 2048), [&](const tbb::blocked_range<size_t>& r) {
@@ -213,7 +227,7 @@ void smoothSurface(TriangleMesh& m, const FiberHullParams& p, const openvdb::Flo
           phiNext[v] = ph;
         }
       });
-      revertFolds(m, edgePairs, pos, next, obstacle ? &phi : nullptr, obstacle ? &phiNext : nullptr);
+      revertFolds(m, edgePairs, pos, next, obstacle ? &phi : nullptr, obstacle ? &phiNext : nullptr, normals);
       pos.swap(next);
       if (obstacle) {
         phi.swap(phiNext);

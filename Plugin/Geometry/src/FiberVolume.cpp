@@ -226,11 +226,42 @@ void sweepClosestSegments(PackedTree& tree, const Segments& seg, int maxIteratio
             }
           }
         }
+        // near[x][y] bit z: some neighbour of local voxel (x, y, z) changed (the flags
+        // dilated by one voxel along z, y and x, as bit rows)
+        uint16_t rowZ[10][10], rowYZ[10][10];
+        for (int x = 0; x < 10; ++x) {
+          for (int y = 0; y < 10; ++y) {
+            uint16_t b = 0;
+            for (int z = 0; z < 10; ++z) {
+              b = uint16_t(b | (flag[x][y][z] ? 1u << z : 0u));
+            }
+            rowZ[x][y] = uint16_t(b | (b << 1) | (b >> 1));
+          }
+        }
+        for (int x = 0; x < 10; ++x) {
+          for (int y = 1; y < 9; ++y) {
+            rowYZ[x][y] = uint16_t(rowZ[x][y - 1] | rowZ[x][y] | rowZ[x][y + 1]);
+          }
+        }
+        uint16_t dirty[8][8];
+        bool anyDirty = false;
+        for (int x = 0; x < 8; ++x) {
+          for (int y = 0; y < 8; ++y) {
+            dirty[x][y] = uint16_t(((rowYZ[x][y + 1] | rowYZ[x + 1][y + 1] | rowYZ[x + 2][y + 1]) >> 1) & 0xffu);
+            anyDirty = anyDirty || dirty[x][y] != 0;
+          }
+        }
+        if (!anyDirty) {
+          continue;
+        }
         const LeafT& L = mgr.leaf(i);
         Mask& out = next[i];
         for (auto it = L.cbeginValueOn(); it; ++it) {
-          const openvdb::Coord c = it.getCoord();
           const openvdb::Index pos = it.pos();
+          if (!((dirty[pos >> 6][(pos >> 3) & 7] >> (pos & 7)) & 1u)) {
+            continue;
+          }
+          const openvdb::Coord c = it.getCoord();
           const int x = int(pos >> 6) + 1, y = int((pos >> 3) & 7) + 1, z = int(pos & 7) + 1;
           const int64_t cur = pad[x][y][z];
           int64_t best = cur;
