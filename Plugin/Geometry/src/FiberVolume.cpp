@@ -21,13 +21,16 @@
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <sstream>
+#include <unordered_map>
 
 namespace be {
 namespace detail {
@@ -90,6 +93,14 @@ struct Segments {
   }
 };
 
+/// floor() for |x| < 2^31 (grid coordinates are checked to stay below 2^19), without the
+/// library call the baseline x86-64 target makes of std::floor.
+inline int floorInt(double x)
+{
+  const int i = int(x);
+  return i - (double(i) > x ? 1 : 0);
+}
+
 template <typename Acc>
 void stampSegment(Acc& acc, uint32_t s, const double* a, const double* b)
 {
@@ -99,8 +110,7 @@ void stampSegment(Acc& acc, uint32_t s, const double* a, const double* b)
   openvdb::Coord prev(std::numeric_limits<int>::max());
   for (int k = 0; k <= n; ++k) {
     const double t = double(k) / n;
-    const openvdb::Coord c(int(std::floor(a[0] + t * d[0] + 0.5)), int(std::floor(a[1] + t * d[1] + 0.5)),
-      int(std::floor(a[2] + t * d[2] + 0.5)));
+    const openvdb::Coord c(floorInt(a[0] + t * d[0] + 0.5), floorInt(a[1] + t * d[1] + 0.5), floorInt(a[2] + t * d[2] + 0.5));
     if (c == prev) {
       continue;
     }
@@ -112,9 +122,200 @@ void stampSegment(Acc& acc, uint32_t s, const double* a, const double* b)
   }
 }
 
+struct CoordHash {
+  size_t operator()(const openvdb::Coord& c) const
+  {
+    return size_t(uint32_t(c[0])) * 73856093u ^ size_t(uint32_t(c[1])) * 19349663u ^ size_t(uint32_t(c[2])) * 83492791u;
+  }
+};
+
 openvdb::math::Transform::Ptr gridTransform(double h)
 {
   return openvdb::math::Transform::createLinearTransform(h);
+}
+
+/// Closest-segment propagation (Jacobi: every iteration reads the previous one's values).
+/// A voxel takes the closest of the segments its 26 neighbours hold. Only neighbours whose
+/// value changed in the previous iteration can offer anything new (the others were weighed
+/// when they last changed), so an iteration visits the leaves next to a change and, in them,
+/// weighs only the changed neighbours: the same result as weighing all 26 every time, with
+/// work that shrinks to the moving front (the band's outer layers) after the first passes.
+/// The new values wait in per-thread lists (a change is at most a sixth of the band per
+/// iteration, in the benchmark bundle) instead of a second value buffer for every leaf.
+void sweepClosestSegments(PackedTree& tree, const Segments& seg, int maxIterations, Progress& prog)
+{
+  using LeafT = PackedTree::LeafNodeType;
+  using Mask = std::array<uint64_t, LeafT::SIZE / 64>;
+  openvdb::tree::LeafManager<PackedTree> mgr(tree);
+  const size_t n = mgr.leafCount();
+  if (n == 0) {
+    return;
+  }
+  // the 27 leaves around each leaf (itself included), -1 where there is none
+  std::unordered_map<openvdb::Coord, int32_t, CoordHash> index;
+  index.reserve(n);
+  for (size_t i = 0; i < n; ++i) {
+    index.emplace(mgr.leaf(i).origin(), int32_t(i));
+  }
+  std::vector<std::array<int32_t, 27>> around(n);
+  for (size_t i = 0; i < n; ++i) {
+    const openvdb::Coord o = mgr.leaf(i).origin();
+    for (int k = 0; k < 27; ++k) {
+      const auto it = index.find(o + openvdb::Coord(LeafT::DIM * (k / 9 - 1), LeafT::DIM * (k / 3 % 3 - 1), LeafT::DIM * (k % 3 - 1)));
+      around[i][size_t(k)] = it == index.end() ? -1 : it->second;
+    }
+  }
+  index.clear();
+  // changed[i]: voxels of leaf i whose value changed in the previous iteration; at the start
+  // the stamped voxels (every value there is)
+  std::vector<Mask> changed(n), next(n);
+  std::vector<char> anyChanged(n, 0), anyNext(n, 0);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 16), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t i = r.begin(); i < r.end(); ++i) {
+      Mask m{};
+      for (auto it = mgr.leaf(i).cbeginValueOn(); it; ++it) {
+        if (*it != kNone) {
+          m[it.pos() >> 6] |= uint64_t(1) << (it.pos() & 63);
+        }
+      }
+      changed[i] = m;
+      anyChanged[i] = std::any_of(m.begin(), m.end(), [](uint64_t b) { return b != 0; });
+    }
+  });
+  struct Change {
+    uint32_t leaf;
+    uint32_t pos;
+    int64_t value;
+  };
+  tbb::enumerable_thread_specific<std::vector<Change>> changes;
+  for (int iter = 0; iter < maxIterations; ++iter) {
+    for (auto& list : changes) {
+      list.clear();
+    }
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4), [&](const tbb::blocked_range<size_t>& r) {
+      if (prog.aborted()) {
+        return;
+      }
+      int64_t pad[10][10][10];
+      bool flag[10][10][10];
+      std::vector<Change>& list = changes.local();
+      for (size_t i = r.begin(); i < r.end(); ++i) {
+        next[i] = Mask{};
+        anyNext[i] = 0;
+        const auto& nb = around[i];
+        bool near = false;
+        for (int k = 0; k < 27 && !near; ++k) {
+          near = nb[size_t(k)] >= 0 && anyChanged[size_t(nb[size_t(k)])];
+        }
+        if (!near) {
+          continue;
+        }
+        for (int x = -1; x <= 8; ++x) {
+          for (int y = -1; y <= 8; ++y) {
+            for (int z = -1; z <= 8; ++z) {
+              const int k = ((x >> 3) + 1) * 9 + ((y >> 3) + 1) * 3 + ((z >> 3) + 1);
+              const int32_t li = nb[size_t(k)];
+              const openvdb::Index off = openvdb::Index(((x & 7) << 6) | ((y & 7) << 3) | (z & 7));
+              if (li < 0) {
+                pad[x + 1][y + 1][z + 1] = kNone;
+                flag[x + 1][y + 1][z + 1] = false;
+              } else {
+                pad[x + 1][y + 1][z + 1] = mgr.leaf(size_t(li)).getValue(off);
+                flag[x + 1][y + 1][z + 1] = (changed[size_t(li)][off >> 6] >> (off & 63)) & 1u;
+              }
+            }
+          }
+        }
+        // near[x][y] bit z: some neighbour of local voxel (x, y, z) changed (the flags
+        // dilated by one voxel along z, y and x, as bit rows)
+        uint16_t rowZ[10][10], rowYZ[10][10];
+        for (int x = 0; x < 10; ++x) {
+          for (int y = 0; y < 10; ++y) {
+            uint16_t b = 0;
+            for (int z = 0; z < 10; ++z) {
+              b = uint16_t(b | (flag[x][y][z] ? 1u << z : 0u));
+            }
+            rowZ[x][y] = uint16_t(b | (b << 1) | (b >> 1));
+          }
+        }
+        for (int x = 0; x < 10; ++x) {
+          for (int y = 1; y < 9; ++y) {
+            rowYZ[x][y] = uint16_t(rowZ[x][y - 1] | rowZ[x][y] | rowZ[x][y + 1]);
+          }
+        }
+        uint16_t dirty[8][8];
+        bool anyDirty = false;
+        for (int x = 0; x < 8; ++x) {
+          for (int y = 0; y < 8; ++y) {
+            dirty[x][y] = uint16_t(((rowYZ[x][y + 1] | rowYZ[x + 1][y + 1] | rowYZ[x + 2][y + 1]) >> 1) & 0xffu);
+            anyDirty = anyDirty || dirty[x][y] != 0;
+          }
+        }
+        if (!anyDirty) {
+          continue;
+        }
+        const LeafT& L = mgr.leaf(i);
+        Mask& out = next[i];
+        for (auto it = L.cbeginValueOn(); it; ++it) {
+          const openvdb::Index pos = it.pos();
+          if (!((dirty[pos >> 6][(pos >> 3) & 7] >> (pos & 7)) & 1u)) {
+            continue;
+          }
+          const openvdb::Coord c = it.getCoord();
+          const int x = int(pos >> 6) + 1, y = int((pos >> 3) & 7) + 1, z = int(pos & 7) + 1;
+          const int64_t cur = pad[x][y][z];
+          int64_t best = cur;
+          uint32_t seen[27];
+          int ns = 0;
+          if (cur != kNone) {
+            seen[ns++] = idOf(cur);
+          }
+          for (int dx = -1; dx <= 1; ++dx) {
+            for (int dy = -1; dy <= 1; ++dy) {
+              for (int dz = -1; dz <= 1; ++dz) {
+                if (!flag[x + dx][y + dy][z + dz]) {
+                  continue;
+                }
+                const int64_t nv = pad[x + dx][y + dy][z + dz];
+                if (nv == kNone) {
+                  continue;
+                }
+                const uint32_t id = idOf(nv);
+                bool dup = false;
+                for (int q = 0; q < ns && !dup; ++q) {
+                  dup = seen[q] == id;
+                }
+                if (dup) {
+                  continue;
+                }
+                seen[ns++] = id;
+                best = std::min(best, pack(seg.dist2(c, id), id));
+              }
+            }
+          }
+          if (best != cur) {
+            list.push_back({ uint32_t(i), uint32_t(pos), best });
+            out[pos >> 6] |= uint64_t(1) << (pos & 63);
+            anyNext[i] = 1;
+          }
+        }
+      }
+    });
+    prog.check();
+    size_t total = 0;
+    for (const auto& list : changes) {
+      for (const Change& c : list) {
+        mgr.leaf(c.leaf).setValueOnly(openvdb::Index(c.pos), c.value);
+      }
+      total += list.size();
+    }
+    changed.swap(next);
+    anyChanged.swap(anyNext);
+    prog.report(0.35 + 0.3 * double(iter + 1) / double(maxIterations));
+    if (total == 0) {
+      break;
+    }
+  }
 }
 
 } // namespace
@@ -199,7 +400,37 @@ FiberVolume rasterizeFibers(const FiberView& fibers, const std::vector<int64_t>&
   if (fibers.numVertices() >= size_t(std::numeric_limits<uint32_t>::max())) {
     throw GeometryError("more than 2^32 fiber points");
   }
-  auto fiberAt = [&](size_t i) { return fiberIds.empty() ? int64_t(i) : fiberIds[i]; };
+  // Fibers in a spatially coherent order (Morton code of their middle point's leaf): each
+  // thread then stamps a compact region, and consecutive fibers hit the same cached leaves.
+  // The stamped minimum does not depend on the order.
+  std::vector<int64_t> order(nfib);
+  {
+    std::vector<std::pair<uint64_t, int64_t>> keyed(nfib);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, nfib, 1024), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t i = r.begin(); i < r.end(); ++i) {
+        const int64_t f = fiberIds.empty() ? int64_t(i) : fiberIds[i];
+        const float* q = fibers.vertex(size_t((fibers.offsets[f] + fibers.offsets[f + 1]) / 2));
+        uint64_t key = 0;
+        if (finite3(q)) {
+          for (int k = 0; k < 3; ++k) {
+            // leaf (8 voxels) coordinates, offset into 21 bits per axis
+            const double g = std::floor(double(q[k]) * invH / 8.0) + double(1 << 20);
+            const uint64_t u = uint64_t(std::min(std::max(g, 0.0), double((1 << 21) - 1)));
+            for (int b = 0; b < 21; ++b) {
+              key |= ((u >> b) & 1u) << (3 * b + k);
+            }
+          }
+        }
+        keyed[i] = { key, f };
+      }
+    });
+    std::sort(keyed.begin(), keyed.end());
+    for (size_t i = 0; i < nfib; ++i) {
+      order[i] = keyed[i].second;
+    }
+  }
+  auto fiberAt = [&](size_t i) { return order[i]; };
+  prog.stage("order fibers");
 
   // --- stamp the segments (parallel, one tree per thread) ---------------------------------
   Segments seg{ fibers, invH, std::vector<uint64_t>(fibers.numVertices() / 64 + 1, 0) };
@@ -214,6 +445,8 @@ FiberVolume rasterizeFibers(const FiberView& fibers, const std::vector<int64_t>&
   tbb::enumerable_thread_specific<std::unique_ptr<PackedTree>> trees(
     [] { return std::unique_ptr<PackedTree>(new PackedTree(kNone)); });
   std::atomic<size_t> done{ 0 };
+  // A static partition: each thread stamps one contiguous run of the ordered fibers, so the
+  // thread trees overlap only where their regions meet.
   tbb::parallel_for(tbb::blocked_range<size_t>(0, nfib, 64), [&](const tbb::blocked_range<size_t>& r) {
     if (prog.aborted()) {
       return;
@@ -221,6 +454,9 @@ FiberVolume rasterizeFibers(const FiberView& fibers, const std::vector<int64_t>&
     openvdb::tree::ValueAccessor<PackedTree> acc(*trees.local());
     size_t bad = 0, single = 0;
     for (size_t i = r.begin(); i < r.end(); ++i) {
+      if ((i & 255) == 0 && prog.aborted()) {
+        return;
+      }
       const int64_t f = fiberAt(i);
       const int64_t v0 = fibers.offsets[f], v1 = fibers.offsets[f + 1];
       double a[3], b[3];
@@ -249,7 +485,7 @@ FiberVolume rasterizeFibers(const FiberView& fibers, const std::vector<int64_t>&
     nonFinite += bad;
     singles += single;
     done += r.size();
-  });
+  }, tbb::static_partitioner());
   prog.report(0.3);
   prog.stage("stamp segments");
   if (nonFinite) {
@@ -266,17 +502,24 @@ FiberVolume rasterizeFibers(const FiberView& fibers, const std::vector<int64_t>&
       packed = std::move(t);
       continue;
     }
-    openvdb::tree::ValueAccessor<PackedTree> acc(*packed);
-    for (auto leaf = t->cbeginLeaf(); leaf; ++leaf) {
-      auto* dst = acc.touchLeaf(leaf->origin());
+    // Leaves only this thread touched move over; shared ones merge (the smaller value wins).
+    std::vector<PackedTree::LeafNodeType*> leaves;
+    t->stealNodes(leaves, kNone, false);
+    t.reset();
+    for (PackedTree::LeafNodeType* leaf : leaves) {
+      PackedTree::LeafNodeType* dst = packed->probeLeaf(leaf->origin());
+      if (!dst) {
+        packed->addLeaf(leaf);
+        continue;
+      }
       for (auto it = leaf->cbeginValueOn(); it; ++it) {
         const openvdb::Index i = it.pos();
         if (!dst->isValueOn(i) || *it < dst->getValue(i)) {
           dst->setValueOn(i, *it);
         }
       }
+      delete leaf;
     }
-    t.reset();
   }
   if (!packed || packed->empty()) {
     return out; // no finite fiber point
@@ -300,78 +543,7 @@ FiberVolume rasterizeFibers(const FiberView& fibers, const std::vector<int64_t>&
   prog.check();
   prog.stage("dilate band");
   out.activeVoxels = size_t(packed->activeVoxelCount());
-  {
-    using LeafT = PackedTree::LeafNodeType;
-    openvdb::tree::LeafManager<PackedTree> mgr(*packed, 1);
-    for (int iter = 0; iter < layers + 2; ++iter) {
-      mgr.syncAllBuffers();
-      std::atomic<size_t> changed{ 0 };
-      tbb::parallel_for(mgr.leafRange(8), [&](const openvdb::tree::LeafManager<PackedTree>::LeafRange& r) {
-        if (prog.aborted()) {
-          return;
-        }
-        openvdb::tree::ValueAccessor<const PackedTree> acc(*packed);
-        int64_t pad[10][10][10];
-        size_t ch = 0;
-        for (auto leaf = r.begin(); leaf; ++leaf) {
-          const LeafT& L = *leaf;
-          const openvdb::Coord o = L.origin();
-          for (int x = -1; x <= 8; ++x) {
-            for (int y = -1; y <= 8; ++y) {
-              for (int z = -1; z <= 8; ++z) {
-                const bool in = x >= 0 && x < 8 && y >= 0 && y < 8 && z >= 0 && z < 8;
-                pad[x + 1][y + 1][z + 1] = in ? L.getValue(LeafT::coordToOffset(o + openvdb::Coord(x, y, z)))
-                                              : acc.getValue(o + openvdb::Coord(x, y, z));
-              }
-            }
-          }
-          int64_t* aux = leaf.buffer(1).data();
-          for (auto it = L.cbeginValueOn(); it; ++it) {
-            const openvdb::Coord c = it.getCoord();
-            const int x = c[0] - o[0] + 1, y = c[1] - o[1] + 1, z = c[2] - o[2] + 1;
-            const int64_t cur = pad[x][y][z];
-            int64_t best = cur;
-            uint32_t seen[27];
-            int ns = 0;
-            if (cur != kNone) {
-              seen[ns++] = idOf(cur);
-            }
-            for (int dx = -1; dx <= 1; ++dx) {
-              for (int dy = -1; dy <= 1; ++dy) {
-                for (int dz = -1; dz <= 1; ++dz) {
-                  const int64_t nv = pad[x + dx][y + dy][z + dz];
-                  if (nv == kNone) {
-                    continue;
-                  }
-                  const uint32_t id = idOf(nv);
-                  bool dup = false;
-                  for (int q = 0; q < ns && !dup; ++q) {
-                    dup = seen[q] == id;
-                  }
-                  if (dup) {
-                    continue;
-                  }
-                  seen[ns++] = id;
-                  const int64_t cand = pack(seg.dist2(c, id), id);
-                  best = std::min(best, cand);
-                }
-              }
-            }
-            if (best != cur) {
-              aux[it.pos()] = best;
-              ++ch;
-            }
-          }
-        }
-        changed += ch;
-      });
-      mgr.swapLeafBuffer(1);
-      prog.report(0.35 + 0.3 * double(iter + 1) / double(layers + 2));
-      if (changed == 0) {
-        break;
-      }
-    }
-  }
+  sweepClosestSegments(*packed, seg, layers + 2, prog);
   prog.check();
   prog.stage("closest-segment sweeps");
 
