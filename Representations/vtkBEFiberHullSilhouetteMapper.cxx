@@ -56,10 +56,6 @@ vtkBEFiberHullSilhouetteMapper::~vtkBEFiberHullSilhouetteMapper()
   {
     this->DepthTexture->Delete();
   }
-  if (this->ColorTexture)
-  {
-    this->ColorTexture->Delete();
-  }
 }
 
 //------------------------------------------------------------------------------
@@ -94,10 +90,6 @@ void vtkBEFiberHullSilhouetteMapper::ReleaseGraphicsResources(vtkWindow* win)
   if (this->DepthTexture)
   {
     this->DepthTexture->ReleaseGraphicsResources(win);
-  }
-  if (this->ColorTexture)
-  {
-    this->ColorTexture->ReleaseGraphicsResources(win);
   }
   if (this->Quad)
   {
@@ -165,11 +157,9 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
   {
     this->Framebuffer = vtkOpenGLFramebufferObject::New();
     this->DepthTexture = vtkTextureObject::New();
-    this->ColorTexture = vtkTextureObject::New();
   }
   this->Framebuffer->SetContext(win);
   this->DepthTexture->SetContext(win);
-  this->ColorTexture->SetContext(win);
   if (this->DepthTexture->GetWidth() != static_cast<unsigned int>(w) ||
     this->DepthTexture->GetHeight() != static_cast<unsigned int>(h) ||
     !this->DepthTexture->GetHandle())
@@ -179,35 +169,36 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
     this->DepthTexture->SetMinificationFilter(vtkTextureObject::Nearest);
     this->DepthTexture->SetMagnificationFilter(vtkTextureObject::Nearest);
     this->DepthTexture->AllocateDepth(w, h, vtkTextureObject::Float32);
-    this->ColorTexture->Allocate2D(w, h, 4, VTK_UNSIGNED_CHAR);
     ostate->PushFramebufferBindings();
     this->Framebuffer->Bind();
-    this->Framebuffer->AddColorAttachment(0, this->ColorTexture);
     this->Framebuffer->AddDepthAttachment(this->DepthTexture);
     ostate->PopFramebufferBindings();
   }
 
-  // 1. the hull's depth, cutaways applied
+  // 1. the hull's depth, cutaways applied, into a depth-only framebuffer: with no color
+  // buffer bound and color writes off, the rasterizer needs none of the shading (on llvmpipe
+  // the shader variant drops it), only the cutaways' discards
   {
     ostate->PushFramebufferBindings();
     this->Framebuffer->Bind();
-    this->Framebuffer->ActivateDrawBuffer(0);
+    this->Framebuffer->DeactivateDrawBuffers();
+    this->Framebuffer->DeactivateReadBuffer();
     vtkOpenGLState::ScopedglViewport viewport(ostate);
     vtkOpenGLState::ScopedglScissor scissor(ostate);
     vtkOpenGLState::ScopedglDepthMask depthMask(ostate);
-    vtkOpenGLState::ScopedglClearColor clearColor(ostate);
+    vtkOpenGLState::ScopedglColorMask colorMask(ostate);
     vtkOpenGLState::ScopedglDepthFunc depthFunc(ostate);
     vtkOpenGLState::ScopedglEnableDisable depthTest(ostate, GL_DEPTH_TEST);
     vtkOpenGLState::ScopedglEnableDisable blend(ostate, GL_BLEND);
     ostate->vtkglViewport(0, 0, w, h);
     ostate->vtkglScissor(0, 0, w, h);
     ostate->vtkglDepthMask(GL_TRUE);
+    ostate->vtkglColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
     ostate->vtkglEnable(GL_DEPTH_TEST);
     ostate->vtkglDepthFunc(GL_LEQUAL);
     ostate->vtkglDisable(GL_BLEND);
-    ostate->vtkglClearColor(0.0, 0.0, 0.0, 0.0);
     ostate->vtkglClearDepth(1.0);
-    ostate->vtkglClear(GL_DEPTH_BUFFER_BIT | GL_COLOR_BUFFER_BIT);
+    ostate->vtkglClear(GL_DEPTH_BUFFER_BIT);
     depth->Render(ren, this->DepthActor);
     ostate->PopFramebufferBindings();
   }

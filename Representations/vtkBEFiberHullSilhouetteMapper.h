@@ -103,8 +103,7 @@ protected:
   vtkNew<vtkActor> DepthActor;
 
   vtkOpenGLFramebufferObject* Framebuffer = nullptr;
-  vtkTextureObject* DepthTexture = nullptr;
-  vtkTextureObject* ColorTexture = nullptr;
+  vtkTextureObject* DepthTexture = nullptr; // the framebuffer's only attachment
   std::unique_ptr<vtkOpenGLQuadHelper> Quad;
 
   double Width = 1.5;
