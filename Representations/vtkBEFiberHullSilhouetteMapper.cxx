@@ -23,7 +23,10 @@
 #include "vtk_glew.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include "vtkBEFiberHullSilhouetteFS.h"
 
@@ -175,6 +178,18 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
     ostate->PopFramebufferBindings();
   }
 
+  // With BE_SILHOUETTE_TIMING set, each pass is timed between glFinish() calls and printed
+  // (what the two passes cost; it stalls the pipeline, so not for frame-time benchmarks).
+  static const bool timing = std::getenv("BE_SILHOUETTE_TIMING") != nullptr;
+  auto mark = [](bool on) {
+    if (on)
+    {
+      glFinish();
+    }
+    return std::chrono::steady_clock::now();
+  };
+  const auto t0 = mark(timing);
+
   // 1. the hull's depth, cutaways applied, into a depth-only framebuffer: with no color
   // buffer bound and color writes off, the rasterizer needs none of the shading (on llvmpipe
   // the shader variant drops it), only the cutaways' discards
@@ -202,6 +217,8 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
     depth->Render(ren, this->DepthActor);
     ostate->PopFramebufferBindings();
   }
+
+  const auto t1 = mark(timing);
 
   // 2. the edge pass over the viewport
   if (!this->Quad)
@@ -252,6 +269,13 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
     this->Quad->Render();
   }
   this->DepthTexture->Deactivate();
+  if (timing)
+  {
+    const auto t2 = mark(true);
+    std::fprintf(stderr, "[beSilhouette] depth pass %.3f ms, edge pass %.3f ms\n",
+      std::chrono::duration<double, std::milli>(t1 - t0).count(),
+      std::chrono::duration<double, std::milli>(t2 - t1).count());
+  }
 }
 
 //------------------------------------------------------------------------------
