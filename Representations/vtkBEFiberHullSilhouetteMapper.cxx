@@ -23,7 +23,10 @@
 #include "vtk_glew.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include "vtkBEFiberHullSilhouetteFS.h"
 
@@ -55,10 +58,6 @@ vtkBEFiberHullSilhouetteMapper::~vtkBEFiberHullSilhouetteMapper()
   if (this->DepthTexture)
   {
     this->DepthTexture->Delete();
-  }
-  if (this->ColorTexture)
-  {
-    this->ColorTexture->Delete();
   }
 }
 
@@ -94,10 +93,6 @@ void vtkBEFiberHullSilhouetteMapper::ReleaseGraphicsResources(vtkWindow* win)
   if (this->DepthTexture)
   {
     this->DepthTexture->ReleaseGraphicsResources(win);
-  }
-  if (this->ColorTexture)
-  {
-    this->ColorTexture->ReleaseGraphicsResources(win);
   }
   if (this->Quad)
   {
@@ -165,11 +160,9 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
   {
     this->Framebuffer = vtkOpenGLFramebufferObject::New();
     this->DepthTexture = vtkTextureObject::New();
-    this->ColorTexture = vtkTextureObject::New();
   }
   this->Framebuffer->SetContext(win);
   this->DepthTexture->SetContext(win);
-  this->ColorTexture->SetContext(win);
   if (this->DepthTexture->GetWidth() != static_cast<unsigned int>(w) ||
     this->DepthTexture->GetHeight() != static_cast<unsigned int>(h) ||
     !this->DepthTexture->GetHandle())
@@ -179,38 +172,53 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
     this->DepthTexture->SetMinificationFilter(vtkTextureObject::Nearest);
     this->DepthTexture->SetMagnificationFilter(vtkTextureObject::Nearest);
     this->DepthTexture->AllocateDepth(w, h, vtkTextureObject::Float32);
-    this->ColorTexture->Allocate2D(w, h, 4, VTK_UNSIGNED_CHAR);
     ostate->PushFramebufferBindings();
     this->Framebuffer->Bind();
-    this->Framebuffer->AddColorAttachment(0, this->ColorTexture);
     this->Framebuffer->AddDepthAttachment(this->DepthTexture);
     ostate->PopFramebufferBindings();
   }
 
-  // 1. the hull's depth, cutaways applied
+  // With BE_SILHOUETTE_TIMING set, each pass is timed between glFinish() calls and printed
+  // (what the two passes cost; it stalls the pipeline, so not for frame-time benchmarks).
+  static const bool timing = std::getenv("BE_SILHOUETTE_TIMING") != nullptr;
+  auto mark = [](bool on) {
+    if (on)
+    {
+      glFinish();
+    }
+    return std::chrono::steady_clock::now();
+  };
+  const auto t0 = mark(timing);
+
+  // 1. the hull's depth, cutaways applied, into a depth-only framebuffer: with no color
+  // buffer bound and color writes off, the rasterizer needs none of the shading (on llvmpipe
+  // the shader variant drops it), only the cutaways' discards
   {
     ostate->PushFramebufferBindings();
     this->Framebuffer->Bind();
-    this->Framebuffer->ActivateDrawBuffer(0);
+    this->Framebuffer->DeactivateDrawBuffers();
+    this->Framebuffer->DeactivateReadBuffer();
     vtkOpenGLState::ScopedglViewport viewport(ostate);
     vtkOpenGLState::ScopedglScissor scissor(ostate);
     vtkOpenGLState::ScopedglDepthMask depthMask(ostate);
-    vtkOpenGLState::ScopedglClearColor clearColor(ostate);
+    vtkOpenGLState::ScopedglColorMask colorMask(ostate);
     vtkOpenGLState::ScopedglDepthFunc depthFunc(ostate);
     vtkOpenGLState::ScopedglEnableDisable depthTest(ostate, GL_DEPTH_TEST);
     vtkOpenGLState::ScopedglEnableDisable blend(ostate, GL_BLEND);
     ostate->vtkglViewport(0, 0, w, h);
     ostate->vtkglScissor(0, 0, w, h);
     ostate->vtkglDepthMask(GL_TRUE);
+    ostate->vtkglColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
     ostate->vtkglEnable(GL_DEPTH_TEST);
     ostate->vtkglDepthFunc(GL_LEQUAL);
     ostate->vtkglDisable(GL_BLEND);
-    ostate->vtkglClearColor(0.0, 0.0, 0.0, 0.0);
     ostate->vtkglClearDepth(1.0);
-    ostate->vtkglClear(GL_DEPTH_BUFFER_BIT | GL_COLOR_BUFFER_BIT);
+    ostate->vtkglClear(GL_DEPTH_BUFFER_BIT);
     depth->Render(ren, this->DepthActor);
     ostate->PopFramebufferBindings();
   }
+
+  const auto t1 = mark(timing);
 
   // 2. the edge pass over the viewport
   if (!this->Quad)
@@ -261,6 +269,13 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
     this->Quad->Render();
   }
   this->DepthTexture->Deactivate();
+  if (timing)
+  {
+    const auto t2 = mark(true);
+    std::fprintf(stderr, "[beSilhouette] depth pass %.3f ms, edge pass %.3f ms\n",
+      std::chrono::duration<double, std::milli>(t1 - t0).count(),
+      std::chrono::duration<double, std::milli>(t2 - t1).count());
+  }
 }
 
 //------------------------------------------------------------------------------
