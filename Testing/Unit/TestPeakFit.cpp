@@ -107,14 +107,20 @@ TEST(PeakFit, TheKernelIsTheModelsSingleFibreFOD) {
   EXPECT_TRUE(be::HARDIModel(csa, a.bvalues, a.directions).peakFit().empty());
 }
 
+/// The same CSD model without and with the peak fit, on the default acquisition, with a
+/// workspace and a result each.
+struct PlainAndFitted {
+  const Acquisition a = acquisition();
+  const be::HARDIModel plain{ csdParams(false), a.bvalues, a.directions };
+  const be::HARDIModel fitted{ csdParams(true), a.bvalues, a.directions };
+  be::HARDIModel::Workspace wp{ plain }, wf{ fitted };
+  be::VoxelResult rp, rf;
+};
+
 TEST(PeakFit, TwoKernelsAtKnownDirectionsNoiseFree) {
   // FODs made of two kernels, 30-90 degrees apart, weights 1:1 and 1:0.6: the fit recovers the
   // directions to rounding, the maxima are pulled towards each other.
-  const auto a = acquisition();
-  const be::HARDIModel plain(csdParams(false), a.bvalues, a.directions);
-  const be::HARDIModel fitted(csdParams(true), a.bvalues, a.directions);
-  be::HARDIModel::Workspace wp(plain), wf(fitted);
-  be::VoxelResult rp, rf;
+  PlainAndFitted pf;
   std::mt19937 rng(7);
   std::normal_distribution<double> g;
   for (double angle : { 30.0, 40.0, 45.0, 50.0, 60.0, 75.0, 90.0 }) {
@@ -124,17 +130,17 @@ TEST(PeakFit, TwoKernelsAtKnownDirectionsNoiseFree) {
       for (int i = 0; i < 10; ++i) {
         const V3 d1 = unit({ g(rng), g(rng), g(rng) });
         const V3 d2 = rotateTowards(d1, unit({ g(rng), g(rng), g(rng) }), angle);
-        const std::vector<float> f = kernelMixture(fitted.peakFit(), { d1, d2 }, { 1.0, w2 });
-        plain.fromSH(f.data(), wp, rp);
-        fitted.fromSH(f.data(), wf, rf);
-        if (rp.peakCount < 2) {
-          EXPECT_EQ(rf.peakCount, rp.peakCount); // merged lobes are left as they are
+        const std::vector<float> f = kernelMixture(pf.fitted.peakFit(), { d1, d2 }, { 1.0, w2 });
+        pf.plain.fromSH(f.data(), pf.wp, pf.rp);
+        pf.fitted.fromSH(f.data(), pf.wf, pf.rf);
+        if (pf.rp.peakCount < 2) {
+          EXPECT_EQ(pf.rf.peakCount, pf.rp.peakCount); // merged lobes are left as they are
           continue;
         }
         ++both;
-        ASSERT_EQ(rf.peakCount, 2);
-        worstPlain = std::max(worstPlain, pairError(rp, d1, d2));
-        worstFit = std::max(worstFit, pairError(rf, d1, d2));
+        ASSERT_EQ(pf.rf.peakCount, 2);
+        worstPlain = std::max(worstPlain, pairError(pf.rp, d1, d2));
+        worstFit = std::max(worstFit, pairError(pf.rf, d1, d2));
       }
       std::printf("  %2.0f deg, w2 %.1f: %d of 10 with 2 maxima; worst pair error maxima %.3f, fit %.5f deg\n",
         angle, w2, both, worstPlain, worstFit);
@@ -155,11 +161,7 @@ TEST(PeakFit, TwoKernelsWithNoiseAreCloserThanTheMaxima) {
   // (sigma: 0.1% of the kernel's l = 0 coefficient; the maxima are then ~3 degrees off). The
   // fit's band weights (omega_l = k_l / k_0) discount the noisy high bands, the maxima cannot:
   // over many draws the fitted directions are much closer to the truth at every angle.
-  const auto a = acquisition();
-  const be::HARDIModel plain(csdParams(false), a.bvalues, a.directions);
-  const be::HARDIModel fitted(csdParams(true), a.bvalues, a.directions);
-  be::HARDIModel::Workspace wp(plain), wf(fitted);
-  be::VoxelResult rp, rf;
+  PlainAndFitted pf;
   std::mt19937 rng(11);
   std::normal_distribution<double> g;
   const std::vector<double> resp = csdParams(true).csdResponse;
@@ -167,7 +169,7 @@ TEST(PeakFit, TwoKernelsWithNoiseAreCloserThanTheMaxima) {
   std::vector<double> sd;
   for (int l = 0; l <= 8; l += 2)
     for (int m = -l; m <= l; ++m)
-      sd.push_back(kSigma * fitted.peakFit().kernel()[0] * std::abs(resp[0] / resp[size_t(l / 2)]) *
+      sd.push_back(kSigma * pf.fitted.peakFit().kernel()[0] * std::abs(resp[0] / resp[size_t(l / 2)]) *
         std::sqrt((2.0 * l + 1.0)));
   for (double angle : { 45.0, 60.0, 90.0 }) {
     double sumPlain = 0, sumFit = 0;
@@ -175,12 +177,12 @@ TEST(PeakFit, TwoKernelsWithNoiseAreCloserThanTheMaxima) {
     for (int i = 0; i < 300; ++i) {
       const V3 d1 = unit({ g(rng), g(rng), g(rng) });
       const V3 d2 = rotateTowards(d1, unit({ g(rng), g(rng), g(rng) }), angle);
-      std::vector<float> f = kernelMixture(fitted.peakFit(), { d1, d2 }, { 1.0, 0.8 });
+      std::vector<float> f = kernelMixture(pf.fitted.peakFit(), { d1, d2 }, { 1.0, 0.8 });
       for (size_t j = 0; j < f.size(); ++j)
         f[j] += float(sd[j] * g(rng));
-      plain.fromSH(f.data(), wp, rp);
-      fitted.fromSH(f.data(), wf, rf);
-      const double ep = pairError(rp, d1, d2), ef = pairError(rf, d1, d2);
+      pf.plain.fromSH(f.data(), pf.wp, pf.rp);
+      pf.fitted.fromSH(f.data(), pf.wf, pf.rf);
+      const double ep = pairError(pf.rp, d1, d2), ef = pairError(pf.rf, d1, d2);
       if (ep < 0 || ef < 0)
         continue;
       ++n;
@@ -200,27 +202,23 @@ struct CrossingScores {
 };
 
 CrossingScores noisyCrossings(double angle, double snr, int voxels, unsigned seed) {
-  const auto a = acquisition();
-  const be::HARDIModel plain(csdParams(false), a.bvalues, a.directions);
-  const be::HARDIModel fitted(csdParams(true), a.bvalues, a.directions);
-  be::HARDIModel::Workspace wp(plain), wf(fitted);
-  be::VoxelResult rp, rf;
+  PlainAndFitted pf;
   std::mt19937 rng(seed);
   std::normal_distribution<double> g;
   CrossingScores s;
-  std::vector<float> sig(a.bvalues.size());
+  std::vector<float> sig(pf.a.bvalues.size());
   for (int i = 0; i < voxels; ++i) {
     const V3 d1 = unit({ g(rng), g(rng), g(rng) });
     const V3 d2 = rotateTowards(d1, unit({ g(rng), g(rng), g(rng) }), angle);
     for (size_t k = 0; k < sig.size(); ++k) {
-      const double clean = be::multiTensorSignal(100, a.bvalues[k], a.directions[k], { d1, d2 }, { 0.5, 0.5 }, kEvals,
+      const double clean = be::multiTensorSignal(100, pf.a.bvalues[k], pf.a.directions[k], { d1, d2 }, { 0.5, 0.5 }, kEvals,
         0.0, 0.8e-3);
       const double sd = 100.0 / snr;
       sig[k] = float(std::hypot(clean + sd * g(rng), sd * g(rng)));
     }
-    plain.fitVoxel(sig.data(), wp, rp);
-    fitted.fitVoxel(sig.data(), wf, rf);
-    const double ep = pairError(rp, d1, d2), ef = pairError(rf, d1, d2);
+    pf.plain.fitVoxel(sig.data(), pf.wp, pf.rp);
+    pf.fitted.fitVoxel(sig.data(), pf.wf, pf.rf);
+    const double ep = pairError(pf.rp, d1, d2), ef = pairError(pf.rf, d1, d2);
     if (ep < 0 || ef < 0)
       continue;
     ++s.n;
@@ -251,34 +249,30 @@ TEST(PeakFit, NoisyTwoTensorCrossingsThroughCSD) {
 TEST(PeakFit, SingleFibresDoNotChange) {
   // Single-fibre voxels at SNR 20: the fit only runs with two or more peaks, so voxels with one
   // are identical, and the rare spurious second lobe changes the main direction little.
-  const auto a = acquisition();
-  const be::HARDIModel plain(csdParams(false), a.bvalues, a.directions);
-  const be::HARDIModel fitted(csdParams(true), a.bvalues, a.directions);
-  be::HARDIModel::Workspace wp(plain), wf(fitted);
-  be::VoxelResult rp, rf;
+  PlainAndFitted pf;
   std::mt19937 rng(13);
   std::normal_distribution<double> g;
-  std::vector<float> sig(a.bvalues.size());
+  std::vector<float> sig(pf.a.bvalues.size());
   double sumPlain = 0, sumFit = 0;
   int multi = 0;
   const int n = 400;
   for (int i = 0; i < n; ++i) {
     const V3 d = unit({ g(rng), g(rng), g(rng) });
     for (size_t k = 0; k < sig.size(); ++k) {
-      const double clean = be::multiTensorSignal(100, a.bvalues[k], a.directions[k], { d }, { 1.0 }, kEvals, 0.0, 0.8e-3);
+      const double clean = be::multiTensorSignal(100, pf.a.bvalues[k], pf.a.directions[k], { d }, { 1.0 }, kEvals, 0.0, 0.8e-3);
       sig[k] = float(std::hypot(clean + 5 * g(rng), 5 * g(rng)));
     }
-    plain.fitVoxel(sig.data(), wp, rp);
-    fitted.fitVoxel(sig.data(), wf, rf);
-    ASSERT_EQ(rp.peakCount, rf.peakCount);
-    if (rp.peakCount == 1) {
-      EXPECT_EQ(peak(rp, 0), peak(rf, 0));
-      EXPECT_EQ(rp.peakValues[0], rf.peakValues[0]);
+    pf.plain.fitVoxel(sig.data(), pf.wp, pf.rp);
+    pf.fitted.fitVoxel(sig.data(), pf.wf, pf.rf);
+    ASSERT_EQ(pf.rp.peakCount, pf.rf.peakCount);
+    if (pf.rp.peakCount == 1) {
+      EXPECT_EQ(peak(pf.rp, 0), peak(pf.rf, 0));
+      EXPECT_EQ(pf.rp.peakValues[0], pf.rf.peakValues[0]);
     } else {
       ++multi;
     }
-    sumPlain += axialAngleDeg(peak(rp, 0), d);
-    sumFit += axialAngleDeg(peak(rf, 0), d);
+    sumPlain += axialAngleDeg(peak(pf.rp, 0), d);
+    sumFit += axialAngleDeg(peak(pf.rf, 0), d);
   }
   std::printf("  single fibres, SNR 20: mean error maxima %.3f, fit %.3f deg; %d of %d with > 1 peak\n",
     sumPlain / n, sumFit / n, multi, n);
