@@ -1194,6 +1194,52 @@ void addTangents(be::Tractogram& t) {
   t.cellData.push_back({ "StopReason", 2, std::vector<float>(2 * t.numStreamlines(), -1.f) });
 }
 
+/// The phantom's DWI as a .mif with its gradient scheme (dw_scheme lines), for MRtrix.
+void writeDwiMif(const std::string& path, const be::PhantomData& d) {
+  std::vector<std::string> scheme;
+  char buf[160];
+  for (int t = 0; t < d.numVolumes; ++t) {
+    std::snprintf(buf, sizeof(buf), "dw_scheme: %.9g,%.9g,%.9g,%g", d.directions[size_t(t)][0], d.directions[size_t(t)][1],
+      d.directions[size_t(t)][2], d.bvalues[size_t(t)]);
+    scheme.push_back(buf);
+  }
+  writeMif(path, d, d.numVolumes, d.signal.data(), scheme);
+}
+
+/// Our tracker and tckgen SD_STREAM on dir/fod.mif from the same 6 mm seed sphere in bundle 0
+/// (x = -24 mm), same step, angle, lengths and white-matter mask (dir/wm.mif); SD_STREAM gets
+/// 2000 seeds. Both scored against the phantom.
+struct SdStreamComparison {
+  be::VoxelGrid grid;
+  std::vector<Vec3> seeds; ///< ours
+  be::Tractogram ours, sd;
+  Metrics mo, ms;
+  double to = 0, ts = 0; ///< share of streamlines with both ends at the volume's faces
+};
+
+/// False (and a test failure from run()) when tckgen failed.
+bool compareWithSdStream(const be::PhantomData& d, const be::Tracker& tracker, const std::filesystem::path& dir,
+  SdStreamComparison& out) {
+  auto P = [&](const char* name) { return (dir / name).string(); };
+  out.grid = phantomGrid(d);
+  const be::VoxelGrid& g = out.grid;
+  const Vec3 c{ -24, 0, 0 };
+  out.seeds = be::seedsInSphere(g, c, 6, 4, 1);
+  out.ours = be::trackAll(tracker, out.seeds, 2);
+  char buf[160];
+  std::snprintf(buf, sizeof(buf), "%g,%g,%g,6", c[0], c[1], c[2]);
+  if (run("tckgen " + P("fod.mif") + " " + P("sd.tck") + " -algorithm SD_STREAM -seed_sphere " + buf +
+        " -seeds 2000 -select 0 -step 0.5 -angle 45 -minlength 10 -maxlength 300 -cutoff 0.1 -mask " + P("wm.mif")))
+    return false;
+  out.sd = be::readTractogram(P("sd.tck"));
+  addTangents(out.sd);
+  out.mo = score(d, g, out.ours, 0, { 1, 0, 0 });
+  out.ms = score(d, g, out.sd, 0, { 1, 0, 0 });
+  out.to = geometricTraversal(d, out.ours);
+  out.ts = geometricTraversal(d, out.sd);
+  return true;
+}
+
 } // namespace
 
 TEST(TrackingMRtrix, TraversalShareAtLeastSdStream) {
@@ -1210,14 +1256,7 @@ TEST(TrackingMRtrix, TraversalShareAtLeastSdStream) {
       pp.snr = snr;
       const be::PhantomData d = be::makePhantom(pp);
       const size_t nv = d.numVoxels();
-      std::vector<std::string> scheme;
-      char buf[160];
-      for (int t = 0; t < d.numVolumes; ++t) {
-        std::snprintf(buf, sizeof(buf), "dw_scheme: %.9g,%.9g,%.9g,%g", d.directions[size_t(t)][0], d.directions[size_t(t)][1],
-          d.directions[size_t(t)][2], d.bvalues[size_t(t)]);
-        scheme.push_back(buf);
-      }
-      writeMif(P("dwi.mif"), d, d.numVolumes, d.signal.data(), scheme);
+      writeDwiMif(P("dwi.mif"), d);
       std::vector<float> sf(nv), wm(nv), dirs(3 * nv, 0.f);
       for (size_t v = 0; v < nv; ++v) {
         sf[v] = d.fiberCount[v] == 1;
@@ -1274,19 +1313,13 @@ TEST(TrackingMRtrix, TraversalShareAtLeastSdStream) {
       pf.peakValues = f.values.data();
       be::TrackingParams tp;
       const be::Tracker tracker(pf, tp);
-      const be::VoxelGrid g = phantomGrid(d);
-      const Vec3 c{ -24, 0, 0 };
-      const auto seeds = be::seedsInSphere(g, c, 6, 4, 1);
-      const size_t nSeeds = seeds.size();
-      const be::Tractogram ours = be::trackAll(tracker, seeds, 2);
-      std::snprintf(buf, sizeof(buf), "%g,%g,%g,6", c[0], c[1], c[2]);
-      if (run("tckgen " + P("fod.mif") + " " + P("sd.tck") + " -algorithm SD_STREAM -seed_sphere " + buf +
-            " -seeds 2000 -select 0 -step 0.5 -angle 45 -minlength 10 -maxlength 300 -cutoff 0.1 -mask " + P("wm.mif")))
+      SdStreamComparison cmp;
+      if (!compareWithSdStream(d, tracker, dir, cmp))
         return;
-      be::Tractogram sd = be::readTractogram(P("sd.tck"));
-      addTangents(sd);
-      const Metrics mo = score(d, g, ours, 0, { 1, 0, 0 }), ms = score(d, g, sd, 0, { 1, 0, 0 });
-      const double to = geometricTraversal(d, ours), ts = geometricTraversal(d, sd);
+      const be::Tractogram &ours = cmp.ours, &sd = cmp.sd;
+      const size_t nSeeds = cmp.seeds.size();
+      const Metrics &mo = cmp.mo, &ms = cmp.ms;
+      const double to = cmp.to, ts = cmp.ts;
       std::printf("SNR %g, crossing %.0f deg: FOD main-peak error in single-fibre voxels %.2f deg\n", snr, angle,
         errSum / double(errN));
       print("be::Tracker on sh2peaks", mo);
@@ -1319,14 +1352,7 @@ TEST(TrackingMRtrix, CSDModelAt45DegreesAgainstSdStream) {
   pp.snr = 25;
   const be::PhantomData d = be::makePhantom(pp);
   const size_t nv = d.numVoxels(), nt = size_t(d.numVolumes);
-  std::vector<std::string> scheme;
-  char buf[160];
-  for (int t = 0; t < d.numVolumes; ++t) {
-    std::snprintf(buf, sizeof(buf), "dw_scheme: %.9g,%.9g,%.9g,%g", d.directions[size_t(t)][0], d.directions[size_t(t)][1],
-      d.directions[size_t(t)][2], d.bvalues[size_t(t)]);
-    scheme.push_back(buf);
-  }
-  writeMif(P("dwi.mif"), d, d.numVolumes, d.signal.data(), scheme);
+  writeDwiMif(P("dwi.mif"), d);
   std::vector<float> wm(nv), ones(nv, 1.f);
   for (size_t v = 0; v < nv; ++v)
     wm[v] = d.fiberCount[v] > 0;
@@ -1362,18 +1388,14 @@ TEST(TrackingMRtrix, CSDModelAt45DegreesAgainstSdStream) {
   be::PeakField pf = f.view();
   pf.peakValues = f.values.data();
   const be::Tracker tracker(pf, be::TrackingParams{});
-  const be::VoxelGrid g = phantomGrid(d);
-  const Vec3 c{ -24, 0, 0 };
-  const auto seeds = be::seedsInSphere(g, c, 6, 4, 1);
-  const be::Tractogram ours = be::trackAll(tracker, seeds, 2);
-  std::snprintf(buf, sizeof(buf), "%g,%g,%g,6", c[0], c[1], c[2]);
-  if (run("tckgen " + P("fod.mif") + " " + P("sd.tck") + " -algorithm SD_STREAM -seed_sphere " + buf +
-        " -seeds 2000 -select 0 -step 0.5 -angle 45 -minlength 10 -maxlength 300 -cutoff 0.1 -mask " + P("wm.mif")))
+  SdStreamComparison cmp;
+  if (!compareWithSdStream(d, tracker, dir, cmp))
     return;
-  be::Tractogram sd = be::readTractogram(P("sd.tck"));
-  addTangents(sd);
-  const Metrics mo = score(d, g, ours, 0, { 1, 0, 0 }), ms = score(d, g, sd, 0, { 1, 0, 0 });
-  const double to = geometricTraversal(d, ours), ts = geometricTraversal(d, sd);
+  const be::VoxelGrid& g = cmp.grid;
+  const std::vector<Vec3>& seeds = cmp.seeds;
+  const be::Tractogram &ours = cmp.ours, &sd = cmp.sd;
+  const Metrics &mo = cmp.mo, &ms = cmp.ms;
+  const double to = cmp.to, ts = cmp.ts;
   std::printf("45-degree crossing, SNR 25, CSD on both sides:\n");
   print("be::Tracker on HARDIModel CSD peaks", mo);
   print("tckgen SD_STREAM on dwi2fod csd", ms);
