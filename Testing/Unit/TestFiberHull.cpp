@@ -474,6 +474,32 @@ TEST(FiberHull, BadInput)
   }
   EXPECT_TRUE(warned);
 
+  // Empty fibers (cells without points), the last one too, with explicit point indices (so a
+  // read past the last vertex would leave the index array): ignored.
+  {
+    const Fibers t = fixtures::tube({ 0, 0, 0 }, { 1, 0, 0 }, 3, 10, 10, 0.5, 4);
+    const be::FiberView tv = t.view();
+    std::vector<int64_t> offsets{ 0 };
+    for (size_t i = 0; i < tv.numFibers; ++i) {
+      offsets.push_back(tv.offsets[i + 1]);
+      if (i == 0) {
+        offsets.push_back(tv.offsets[i + 1]); // an empty fiber after the first
+      }
+    }
+    offsets.push_back(offsets.back()); // and one at the end
+    std::vector<int64_t> indices(size_t(offsets.back()));
+    for (size_t v = 0; v < indices.size(); ++v) {
+      indices[v] = tv.pointOf(v);
+    }
+    be::FiberView withEmpty = tv;
+    withEmpty.offsets = offsets.data();
+    withEmpty.numFibers = offsets.size() - 1;
+    withEmpty.indices = indices.data();
+    const auto re = be::computeFiberHull(withEmpty, {});
+    const auto rt = be::computeFiberHull(tv, {});
+    EXPECT_EQ(re.mesh.points, rt.mesh.points);
+  }
+
   // Single-point fibers: balls, with a warning.
   Fibers single;
   single.add({ 0, 0, 0 });

@@ -122,13 +122,6 @@ void stampSegment(Acc& acc, uint32_t s, const double* a, const double* b)
   }
 }
 
-struct CoordHash {
-  size_t operator()(const openvdb::Coord& c) const
-  {
-    return size_t(uint32_t(c[0])) * 73856093u ^ size_t(uint32_t(c[1])) * 19349663u ^ size_t(uint32_t(c[2])) * 83492791u;
-  }
-};
-
 openvdb::math::Transform::Ptr gridTransform(double h)
 {
   return openvdb::math::Transform::createLinearTransform(h);
@@ -152,7 +145,7 @@ void sweepClosestSegments(PackedTree& tree, const Segments& seg, int maxIteratio
     return;
   }
   // the 27 leaves around each leaf (itself included), -1 where there is none
-  std::unordered_map<openvdb::Coord, int32_t, CoordHash> index;
+  std::unordered_map<openvdb::Coord, int32_t> index; // OpenVDB provides std::hash<Coord>
   index.reserve(n);
   for (size_t i = 0; i < n; ++i) {
     index.emplace(mgr.leaf(i).origin(), int32_t(i));
@@ -226,7 +219,7 @@ void sweepClosestSegments(PackedTree& tree, const Segments& seg, int maxIteratio
             }
           }
         }
-        // near[x][y] bit z: some neighbour of local voxel (x, y, z) changed (the flags
+        // dirty[x][y] bit z: some neighbour of local voxel (x, y, z) changed (the flags
         // dilated by one voxel along z, y and x, as bit rows)
         uint16_t rowZ[10][10], rowYZ[10][10];
         for (int x = 0; x < 10; ++x) {
@@ -409,9 +402,10 @@ FiberVolume rasterizeFibers(const FiberView& fibers, const std::vector<int64_t>&
     tbb::parallel_for(tbb::blocked_range<size_t>(0, nfib, 1024), [&](const tbb::blocked_range<size_t>& r) {
       for (size_t i = r.begin(); i < r.end(); ++i) {
         const int64_t f = fiberIds.empty() ? int64_t(i) : fiberIds[i];
-        const float* q = fibers.vertex(size_t((fibers.offsets[f] + fibers.offsets[f + 1]) / 2));
+        const int64_t v0 = fibers.offsets[f], v1 = fibers.offsets[f + 1];
+        const float* q = v1 > v0 ? fibers.vertex(size_t((v0 + v1) / 2)) : nullptr; // empty cells: key 0
         uint64_t key = 0;
-        if (finite3(q)) {
+        if (q && finite3(q)) {
           for (int k = 0; k < 3; ++k) {
             // leaf (8 voxels) coordinates, offset into 21 bits per axis
             const double g = std::floor(double(q[k]) * invH / 8.0) + double(1 << 20);
