@@ -48,6 +48,14 @@ target_compile_definitions(beUnitTests PRIVATE
   BE_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/tmp")
 gtest_discover_tests(beUnitTests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+# The sanitizer build is core-only (no OpenVDB), so the geometry's bad-input cases (empty,
+# single-point and NaN fibers) also run under valgrind's memcheck: an out-of-bounds read fails.
+find_program(BE_VALGRIND valgrind)
+if(TARGET beGeometry AND BE_VALGRIND)
+  add_test(NAME geometry_bad_input_memcheck
+    COMMAND ${BE_VALGRIND} -q --error-exitcode=9 $<TARGET_FILE:beUnitTests> --gtest_filter=FiberHull.BadInput)
+  set_tests_properties(geometry_bad_input_memcheck PROPERTIES LABELS unit TIMEOUT 600)
+endif()
 
 # --- benchmark: reader speed/memory CLI driven by Benchmarks/bench_tractogram_read.py ------
 add_executable(bench_read Benchmarks/bench_read.cpp)
