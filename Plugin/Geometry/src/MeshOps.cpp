@@ -491,6 +491,11 @@ size_t countSelfIntersections(const TriangleMesh& m, size_t stopAfter, std::vect
         for (size_t x = b; x < e && found < stopAfter; ++x) {
           const int64_t* ta = &m.triangles[3 * size_t(entries[x].second)];
           const D3 A[3] = { P(ta[0]), P(ta[1]), P(ta[2]) };
+          D3 alo, ahi;
+          for (int c = 0; c < 3; ++c) {
+            alo[size_t(c)] = std::min({ A[0][size_t(c)], A[1][size_t(c)], A[2][size_t(c)] });
+            ahi[size_t(c)] = std::max({ A[0][size_t(c)], A[1][size_t(c)], A[2][size_t(c)] });
+          }
           for (size_t y = x + 1; y < e; ++y) {
             const int64_t* tb = &m.triangles[3 * size_t(entries[y].second)];
             bool share = false;
@@ -501,6 +506,17 @@ size_t countSelfIntersections(const TriangleMesh& m, size_t stopAfter, std::vect
               continue;
             }
             const D3 B[3] = { P(tb[0]), P(tb[1]), P(tb[2]) };
+            // Bounding boxes apart (most pairs in a cell): separated, without the axis tests.
+            // The box axes are not among those, but a gap along one leaves at least that gap
+            // along the best of them, so the answer is the same.
+            bool apart = false;
+            for (int c = 0; c < 3 && !apart; ++c) {
+              apart = std::max({ B[0][size_t(c)], B[1][size_t(c)], B[2][size_t(c)] }) < alo[size_t(c)] ||
+                std::min({ B[0][size_t(c)], B[1][size_t(c)], B[2][size_t(c)] }) > ahi[size_t(c)];
+            }
+            if (apart) {
+              continue;
+            }
             if (!separated(A, B)) {
               if (pairs) {
                 chunkPairs[ch].push_back({ int64_t(entries[x].second), int64_t(entries[y].second) });
