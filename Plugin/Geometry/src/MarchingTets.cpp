@@ -228,6 +228,10 @@ void extractSurface(const openvdb::FloatGrid& sdf, TriangleMesh& mesh, Progress*
       put(q[1], q[2], q[3]);
     }
   }
+  // OpenVDB's lists are copied: gone before the checks allocate theirs
+  std::vector<openvdb::Vec3s>().swap(pts);
+  std::vector<openvdb::Vec3I>().swap(tris);
+  std::vector<openvdb::Vec4I>().swap(quads);
   bool ok = !degenerate && m.numTriangles() > 0;
   if (ok) {
     const EdgeTopology topo = edgeTopology(m.triangles);
@@ -247,8 +251,44 @@ void extractSurface(const openvdb::FloatGrid& sdf, TriangleMesh& mesh, Progress*
 
 float sampleWorld(const openvdb::FloatGrid::ConstAccessor& acc, double invH, const float* p)
 {
-  const openvdb::Vec3d ijk(p[0] * invH, p[1] * invH, p[2] * invH);
-  return openvdb::tools::BoxSampler::sample(acc, ijk);
+  // openvdb::tools::BoxSampler::sample's arithmetic (the same values), but when the 2x2x2
+  // corners lie in one leaf (343 of 512 cells) they are read from its buffer after one probe,
+  // not by eight accessor lookups; without a leaf there, they all share one tile value.
+  using LeafT = openvdb::FloatTree::LeafNodeType;
+  const double x = p[0] * invH, y = p[1] * invH, z = p[2] * invH;
+  const openvdb::Coord ijk(int(std::floor(x)), int(std::floor(y)), int(std::floor(z)));
+  const double u = x - ijk[0], v = y - ijk[1], w = z - ijk[2];
+  float d[2][2][2];
+  constexpr int last = int(LeafT::DIM) - 1;
+  if ((ijk[0] & last) != last && (ijk[1] & last) != last && (ijk[2] & last) != last) {
+    if (const LeafT* leaf = acc.probeConstLeaf(ijk)) {
+      const float* b = leaf->buffer().data();
+      const openvdb::Index o = LeafT::coordToOffset(ijk);
+      constexpr openvdb::Index dx = LeafT::DIM * LeafT::DIM, dy = LeafT::DIM;
+      d[0][0][0] = b[o];
+      d[0][0][1] = b[o + 1];
+      d[0][1][0] = b[o + dy];
+      d[0][1][1] = b[o + dy + 1];
+      d[1][0][0] = b[o + dx];
+      d[1][0][1] = b[o + dx + 1];
+      d[1][1][0] = b[o + dx + dy];
+      d[1][1][1] = b[o + dx + dy + 1];
+    } else {
+      const float t = acc.getValue(ijk);
+      std::fill(&d[0][0][0], &d[0][0][0] + 8, t);
+    }
+  } else {
+    for (int a = 0; a < 2; ++a) {
+      for (int b = 0; b < 2; ++b) {
+        for (int c = 0; c < 2; ++c) {
+          d[a][b][c] = acc.getValue(ijk.offsetBy(a, b, c));
+        }
+      }
+    }
+  }
+  auto lerp = [](float a, float b, double t) { return float(a + float((b - a) * t)); };
+  return lerp(lerp(lerp(d[0][0][0], d[0][0][1], w), lerp(d[0][1][0], d[0][1][1], w), v),
+    lerp(lerp(d[1][0][0], d[1][0][1], w), lerp(d[1][1][0], d[1][1][1], w), v), u);
 }
 
 } // namespace detail
