@@ -16,6 +16,7 @@
 #include <openvdb/tools/FastSweeping.h>
 #include <openvdb/tools/LevelSetUtil.h>
 #include <openvdb/tools/Morphology.h>
+#include <openvdb/tools/Prune.h>
 #include <openvdb/tree/LeafManager.h>
 
 #include <tbb/blocked_range.h>
@@ -101,21 +102,43 @@ inline int floorInt(double x)
   return i - (double(i) > x ? 1 : 0);
 }
 
+/// k / n for the sample counts short segments need (the division, done once).
+struct SampleFractions {
+  static constexpr int kMax = 32;
+  std::array<std::array<double, kMax + 1>, kMax + 1> t{};
+  SampleFractions()
+  {
+    for (int n = 1; n <= kMax; ++n) {
+      for (int k = 0; k <= n; ++k) {
+        t[size_t(n)][size_t(k)] = double(k) / n;
+      }
+    }
+  }
+};
+const SampleFractions kFractions;
+
 template <typename Acc>
 void stampSegment(Acc& acc, uint32_t s, const double* a, const double* b)
 {
   const double d[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
-  const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  const double dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+  const double len = std::sqrt(dd);
   const int n = std::max(1, int(std::ceil(len * 2.0))); // samples at most half a voxel apart
+  const double* frac = n <= SampleFractions::kMax ? kFractions.t[size_t(n)].data() : nullptr;
   openvdb::Coord prev(std::numeric_limits<int>::max());
   for (int k = 0; k <= n; ++k) {
-    const double t = double(k) / n;
+    const double t = frac ? frac[k] : double(k) / n;
     const openvdb::Coord c(floorInt(a[0] + t * d[0] + 0.5), floorInt(a[1] + t * d[1] + 0.5), floorInt(a[2] + t * d[2] + 0.5));
     if (c == prev) {
       continue;
     }
     prev = c;
-    const int64_t v = pack(segDist2(c[0], c[1], c[2], a, b), s);
+    // segDist2 with the segment's terms hoisted (the same operations, so the same values)
+    const double w0 = c[0] - a[0], w1 = c[1] - a[1], w2 = c[2] - a[2];
+    double u = dd > 0 ? (w0 * d[0] + w1 * d[1] + w2 * d[2]) / dd : 0.0;
+    u = u < 0 ? 0 : (u > 1 ? 1 : u);
+    const double e0 = w0 - u * d[0], e1 = w1 - u * d[1], e2 = w2 - u * d[2];
+    const int64_t v = pack(e0 * e0 + e1 * e1 + e2 * e2, s);
     if (v < acc.getValue(c)) {
       acc.setValue(c, v);
     }
@@ -311,6 +334,46 @@ void sweepClosestSegments(PackedTree& tree, const Segments& seg, int maxIteratio
   }
 }
 
+/// The part of the band the closing's fast sweepings need: the voxels within `inner` voxels
+/// inside, and `outer` voxels outside, the boundary of the dilated set {phi < r voxels}
+/// (deeper voxels, L-infinity, found by eroding a bit mask, lie downwind of every voxel
+/// kept, so leaving them out changes no value kept). Only the closing's zero crossing, about
+/// c voxels inside that boundary, and the values a few voxels around it are used later;
+/// the rest is left as inactive inside / outside (signed background).
+openvdb::FloatGrid::Ptr sweepDomain(const openvdb::FloatGrid& phi, int r, int inner, int outer)
+{
+  const float h = float(phi.voxelSize()[0]);
+  const float iso = float(r) * h, far = float(r + outer) * h;
+  const float bg = phi.background();
+  openvdb::BoolTree deep(phi.tree(), false, openvdb::TopologyCopy());
+  {
+    openvdb::tree::LeafManager<openvdb::BoolTree> mgr(deep);
+    mgr.foreach([&](openvdb::BoolTree::LeafNodeType& leaf, size_t) {
+      const auto* src = phi.tree().probeConstLeaf(leaf.origin());
+      for (auto it = leaf.beginValueOn(); it; ++it) {
+        if (!src || src->getValue(it.pos()) >= iso) {
+          it.setValueOff();
+        }
+      }
+    });
+  }
+  openvdb::tools::erodeActiveValues(deep, inner, openvdb::tools::NN_FACE_EDGE_VERTEX, openvdb::tools::IGNORE_TILES);
+  openvdb::FloatGrid::Ptr dom = phi.deepCopy();
+  openvdb::tree::LeafManager<openvdb::FloatTree> mgr(dom->tree());
+  mgr.foreach([&](openvdb::FloatTree::LeafNodeType& leaf, size_t) {
+    const auto* in = deep.probeConstLeaf(leaf.origin());
+    for (auto it = leaf.beginValueOn(); it; ++it) {
+      if (in && in->isValueOn(it.pos())) {
+        leaf.setValueOff(it.pos(), -bg);
+      } else if (*it > far) {
+        leaf.setValueOff(it.pos(), bg);
+      }
+    }
+  });
+  openvdb::tools::pruneLevelSet(dom->tree());
+  return dom;
+}
+
 } // namespace
 
 void clampLevelSet(openvdb::FloatGrid& grid, float bg)
@@ -480,6 +543,7 @@ FiberVolume rasterizeFibers(const FiberView& fibers, const std::vector<int64_t>&
     singles += single;
     done += r.size();
   }, tbb::static_partitioner());
+  std::vector<int64_t>().swap(order);
   prog.report(0.3);
   prog.stage("stamp segments");
   if (nonFinite) {
@@ -544,25 +608,41 @@ FiberVolume rasterizeFibers(const FiberView& fibers, const std::vector<int64_t>&
   // --- the fibers' signed distance (mm) ---------------------------------------------------
   const float bg = float(bandVox * h);
   const float radius = float(p.fiberRadius);
-  openvdb::FloatTree::Ptr ftree(new openvdb::FloatTree(*packed, bg, openvdb::TopologyCopy()));
+  // Leaf by leaf, each packed leaf freed as its float leaf is made: the two trees never exist
+  // whole at the same time.
+  openvdb::FloatTree::Ptr ftree(new openvdb::FloatTree(bg));
   std::atomic<size_t> insideCount{ 0 };
   {
-    openvdb::tree::LeafManager<openvdb::FloatTree> mgr(*ftree);
-    mgr.foreach([&](openvdb::FloatTree::LeafNodeType& leaf, size_t) {
-      const PackedTree::LeafNodeType* src = packed->probeConstLeaf(leaf.origin());
-      float* v = leaf.buffer().data();
+    using FLeaf = openvdb::FloatTree::LeafNodeType;
+    const size_t packedBytes = size_t(packed->memUsage());
+    std::vector<PackedTree::LeafNodeType*> leaves;
+    packed->stealNodes(leaves, kNone, false);
+    packed.reset();
+    std::vector<FLeaf*> converted(leaves.size(), nullptr);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, leaves.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
       size_t in = 0;
-      for (auto it = leaf.beginValueOn(); it; ++it) {
-        const int64_t pv = src ? src->getValue(it.pos()) : kNone;
-        float d = pv == kNone ? bg : std::min(bg, float(std::sqrt(double(d2Of(pv))) * h) - radius);
-        v[it.pos()] = d;
-        in += d < 0 ? 1 : 0;
+      for (size_t i = r.begin(); i < r.end(); ++i) {
+        const PackedTree::LeafNodeType* src = leaves[i];
+        FLeaf* leaf = new FLeaf(src->origin(), bg, false);
+        leaf->setValueMask(src->getValueMask());
+        float* v = leaf->buffer().data();
+        for (auto it = src->cbeginValueOn(); it; ++it) {
+          const int64_t pv = *it;
+          const float d = pv == kNone ? bg : std::min(bg, float(std::sqrt(double(d2Of(pv))) * h) - radius);
+          v[it.pos()] = d;
+          in += d < 0 ? 1 : 0;
+        }
+        delete src;
+        leaves[i] = nullptr;
+        converted[i] = leaf;
       }
       insideCount += in;
     });
+    for (FLeaf* leaf : converted) {
+      ftree->addLeaf(leaf);
+    }
+    out.peakGridBytes = packedBytes; // (float leaves replace packed ones as they are made)
   }
-  out.peakGridBytes = size_t(packed->memUsage() + ftree->memUsage());
-  packed.reset();
   out.fiberVolume = double(insideCount.load()) * h * h * h;
   out.fiberSdf = openvdb::FloatGrid::create(ftree);
   out.fiberSdf->setTransform(gridTransform(h));
@@ -573,7 +653,7 @@ FiberVolume rasterizeFibers(const FiberView& fibers, const std::vector<int64_t>&
   // --- closing by c voxels and dilation by d ----------------------------------------------
   const int c = p.closingSteps, d = p.dilationSteps;
   if (c + d > 0 && insideCount > 0) {
-    openvdb::FloatGrid::Ptr psi = openvdb::tools::sdfToSdf(*out.fiberSdf, float((c + d) * h));
+    openvdb::FloatGrid::Ptr psi = std::getenv("BE_NOTRIM") ? openvdb::tools::sdfToSdf(*out.fiberSdf, float((c + d) * h)) : openvdb::tools::sdfToSdf(*sweepDomain(*out.fiberSdf, c + d, c + 3, 3), float((c + d) * h));
     clampLevelSet(*psi, bg);
     prog.report(0.85);
     if (c > 0) {
