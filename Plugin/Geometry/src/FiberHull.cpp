@@ -142,7 +142,7 @@ void smoothSurface(TriangleMesh& m, const FiberHullParams& p, const openvdb::Flo
     return;
   }
   const VertexAdjacency adj = vertexAdjacency(n, m.triangles);
-  const std::vector<std::array<int64_t, 2>> edgePairs = edgeTrianglePairs(m);
+  std::vector<std::array<int64_t, 2>> edgePairs = edgeTrianglePairs(m);
   prog.stage("adjacency");
   std::vector<float> pos = m.points, next(pos.size());
   std::vector<float> phi, phiNext;
@@ -239,6 +239,12 @@ void smoothSurface(TriangleMesh& m, const FiberHullParams& p, const openvdb::Flo
   // apart are caught here: the vertices around intersecting triangles go back to where the
   // extraction put them (which intersects nowhere) until nothing intersects.
   prog.stage("smoothing passes");
+  // what only the passes needed goes before the intersection test allocates its cells
+  std::vector<std::array<int64_t, 2>>().swap(edgePairs);
+  std::vector<float>().swap(next);
+  std::vector<float>().swap(normals);
+  std::vector<float>().swap(phi);
+  std::vector<float>().swap(phiNext);
   const std::vector<float> original = m.points;
   m.points = std::move(pos);
   for (int round = 0; round < 20; ++round) {
@@ -326,59 +332,71 @@ FiberHullResult computeFiberHull(
       continue;
     }
 
-    // Components; the surfaces of voids (negative volume) go.
-    std::vector<int32_t> comp;
-    const int nc = triangleComponents(m.numPoints(), m.triangles, comp);
-    std::vector<double> cvol(size_t(nc), 0.0);
-    for (size_t t = 0; t < m.numTriangles(); ++t) {
-      cvol[size_t(comp[t])] += signedVolume(m.points.data(), &m.triangles[3 * t], 1);
-    }
-    std::vector<int> order;
-    for (int c = 0; c < nc; ++c) {
-      if (cvol[size_t(c)] > 0 || !p.fillCavities) {
-        order.push_back(c);
-      }
-    }
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return cvol[size_t(a)] > cvol[size_t(b)]; });
-    std::vector<int> rank(size_t(nc), -1);
-    for (size_t i = 0; i < order.size(); ++i) {
-      rank[size_t(order[i])] = int(i);
-    }
-    // Triangles grouped by component in output order.
-    std::vector<size_t> tri(m.numTriangles());
-    std::iota(tri.begin(), tri.end(), size_t(0));
-    std::stable_sort(tri.begin(), tri.end(), [&](size_t a, size_t b) { return rank[size_t(comp[a])] < rank[size_t(comp[b])]; });
-    TriangleMesh sorted;
-    sorted.points = std::move(m.points);
+    // Components; the surfaces of voids (negative volume) go. (In a block: its copies of the
+    // mesh are gone before smoothing allocates.)
     std::vector<int32_t> sortedComp;
-    for (size_t t : tri) {
-      if (rank[size_t(comp[t])] < 0) {
-        continue;
+    std::vector<int> order;
+    {
+      std::vector<int32_t> comp;
+      const int nc = triangleComponents(m.numPoints(), m.triangles, comp);
+      std::vector<double> cvol(size_t(nc), 0.0);
+      for (size_t t = 0; t < m.numTriangles(); ++t) {
+        cvol[size_t(comp[t])] += signedVolume(m.points.data(), &m.triangles[3 * t], 1);
       }
-      sorted.triangles.insert(sorted.triangles.end(), m.triangles.begin() + 3 * t, m.triangles.begin() + 3 * t + 3);
-      sortedComp.push_back(rank[size_t(comp[t])]);
+      for (int c = 0; c < nc; ++c) {
+        if (cvol[size_t(c)] > 0 || !p.fillCavities) {
+          order.push_back(c);
+        }
+      }
+      std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return cvol[size_t(a)] > cvol[size_t(b)]; });
+      std::vector<int> rank(size_t(nc), -1);
+      for (size_t i = 0; i < order.size(); ++i) {
+        rank[size_t(order[i])] = int(i);
+      }
+      // Triangles grouped by component in output order.
+      std::vector<size_t> tri(m.numTriangles());
+      std::iota(tri.begin(), tri.end(), size_t(0));
+      std::stable_sort(tri.begin(), tri.end(), [&](size_t a, size_t b) { return rank[size_t(comp[a])] < rank[size_t(comp[b])]; });
+      TriangleMesh sorted;
+      sorted.points = std::move(m.points);
+      sorted.triangles.reserve(m.triangles.size());
+      sortedComp.reserve(m.numTriangles());
+      for (size_t t : tri) {
+        if (rank[size_t(comp[t])] < 0) {
+          continue;
+        }
+        sorted.triangles.insert(sorted.triangles.end(), m.triangles.begin() + 3 * t, m.triangles.begin() + 3 * t + 3);
+        sortedComp.push_back(rank[size_t(comp[t])]);
+      }
+      m = TriangleMesh();
+      std::vector<char> keep(sorted.numTriangles(), 1);
+      m = subMesh(sorted, keep); // drops the points of removed cavities
     }
-    std::vector<char> keep(sorted.numTriangles(), 1);
-    m = subMesh(sorted, keep); // drops the points of removed cavities
     prog.stage("components");
 
     range(0.65, 0.98);
     smoothSurface(m, p, p.keepOutsideFibers ? vol.fiberSdf.get() : nullptr, prog);
+    vol.fiberSdf.reset();
     prog.stage("self-intersection repair");
     computePointNormals(m);
     prog.stage("normals");
 
     const int64_t base = int64_t(res.mesh.numPoints());
-    res.mesh.points.insert(res.mesh.points.end(), m.points.begin(), m.points.end());
-    res.mesh.normals.insert(res.mesh.normals.end(), m.normals.begin(), m.normals.end());
-    for (int64_t v : m.triangles) {
-      res.mesh.triangles.push_back(v + base);
+    res.hullVolume += signedVolume(m.points.data(), m.triangles.data(), m.numTriangles());
+    if (res.mesh.numTriangles() == 0 && res.mesh.numPoints() == 0) {
+      res.mesh = std::move(m); // the first (usually only) bundle: no copy
+    } else {
+      res.mesh.points.insert(res.mesh.points.end(), m.points.begin(), m.points.end());
+      res.mesh.normals.insert(res.mesh.normals.end(), m.normals.begin(), m.normals.end());
+      res.mesh.triangles.reserve(res.mesh.triangles.size() + m.triangles.size());
+      for (int64_t v : m.triangles) {
+        res.mesh.triangles.push_back(v + base);
+      }
     }
     for (int32_t c : sortedComp) {
       res.triangleComponent.push_back(component + c);
       res.triangleBundle.push_back(g.first);
     }
-    res.hullVolume += signedVolume(m.points.data(), m.triangles.data(), m.numTriangles());
     component += int(order.size());
   }
   res.numComponents = component;
