@@ -653,7 +653,7 @@ FiberVolume rasterizeFibers(const FiberView& fibers, const std::vector<int64_t>&
   // --- closing by c voxels and dilation by d ----------------------------------------------
   const int c = p.closingSteps, d = p.dilationSteps;
   if (c + d > 0 && insideCount > 0) {
-    openvdb::FloatGrid::Ptr psi = std::getenv("BE_NOTRIM") ? openvdb::tools::sdfToSdf(*out.fiberSdf, float((c + d) * h)) : openvdb::tools::sdfToSdf(*sweepDomain(*out.fiberSdf, c + d, c + 3, 3), float((c + d) * h));
+    openvdb::FloatGrid::Ptr psi = openvdb::tools::sdfToSdf(*sweepDomain(*out.fiberSdf, c + d, c + 3, 3), float((c + d) * h));
     clampLevelSet(*psi, bg);
     prog.report(0.85);
     if (c > 0) {
