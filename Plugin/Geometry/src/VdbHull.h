@@ -16,7 +16,9 @@ namespace detail {
 /// Fibers rasterized and closed. fiberSdf: distance to the fiber polylines minus the radius
 /// (mm; negative inside the tubes), exact up to the closest-segment propagation, in a band
 /// reaching `band` mm outside the tubes. hullSdf: signed distance of the closed (and dilated)
-/// fiber volume united with the tubes, in a narrow band. Both background +band.
+/// fiber volume united with the tubes, in a narrow band (active up to c+3 voxels inside and 3
+/// outside the dilated boundary; deeper inside inactive at -band, as every inactive value
+/// carries the side). Both background +band.
 struct FiberVolume {
   openvdb::FloatGrid::Ptr fiberSdf;
   openvdb::FloatGrid::Ptr hullSdf;
@@ -25,8 +27,8 @@ struct FiberVolume {
   double fiberVolume = 0; ///< mm^3: voxels with fiberSdf < 0
   size_t activeVoxels = 0;
   /// Bytes held by the sparse grids (OpenVDB memUsage) at their largest, summed over the
-  /// grids alive at the same time (the packed band with the distance grid it becomes, the
-  /// distance grid with the closed one).
+  /// grids alive at the same time (the packed band, which becomes the distance grid leaf by
+  /// leaf; the distance grid with the closed one).
   size_t peakGridBytes = 0;
 };
 
