@@ -206,23 +206,31 @@ void smoothSurface(TriangleMesh& m, const FiberHullParams& p, const openvdb::Flo
           const float limit = std::min(margin, phi[v]);
           float ph = sampleWorld(*acc, invH, q);
           if (ph < limit) {
+            // The largest fraction of the move that keeps the clearance, by bisection; the
+            // value at the point kept is the one sampled there (the same float operations).
             double lo = 0, hi = 1;
-            for (int s = 0; s < 10; ++s) {
-              const double t = 0.5 * (lo + hi);
+            float phLo = phi[v];
+            auto at = [&](double t) {
               float t3[3];
               for (int a = 0; a < 3; ++a) {
                 t3[a] = float(pv[a] + t * d[a]);
               }
-              (sampleWorld(*acc, invH, t3) >= limit ? lo : hi) = t;
+              return sampleWorld(*acc, invH, t3);
+            };
+            for (int s = 0; s < 10; ++s) {
+              const double t = 0.5 * (lo + hi);
+              const float pt = at(t);
+              if (pt >= limit) {
+                lo = t;
+                phLo = pt;
+              } else {
+                hi = t;
+              }
             }
             for (int a = 0; a < 3; ++a) {
               q[a] = float(pv[a] + lo * d[a]);
             }
-            ph = lo > 0 ? sampleWorld(*acc, invH, q) : phi[v];
-            if (ph < limit) { // rounding: stay put
-              std::copy(pv, pv + 3, q);
-              ph = phi[v];
-            }
+            ph = phLo; // >= limit: sampled there, or phi[v] when the vertex stays
           }
           phiNext[v] = ph;
         }

@@ -22,6 +22,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 #include <tbb/partitioner.h>
 
 #include <algorithm>
@@ -421,19 +422,30 @@ FiberHullParams resolveHullParams(const FiberView& fibers, const FiberHullParams
     warnings.push_back("the rasterization radius is below half a voxel: thin fibers may fall between voxel centres");
   }
   // Grid coordinates must stay inside the marching-tetrahedra key range (2^19 per axis).
-  double lo = 0, hi = 0;
-  bool any = false;
-  for (size_t v = 0; v < fibers.numVertices(); ++v) {
-    const float* q = fibers.vertex(v);
-    if (!finite3(q)) {
-      continue;
-    }
-    for (int k = 0; k < 3; ++k) {
-      lo = any ? std::min(lo, double(q[k])) : q[k];
-      hi = any ? std::max(hi, double(q[k])) : q[k];
-      any = true;
-    }
-  }
+  // (in parallel: a pass over every point, 10M in the benchmark)
+  struct Range {
+    double lo = std::numeric_limits<double>::infinity(), hi = -std::numeric_limits<double>::infinity();
+  };
+  const Range range = tbb::parallel_reduce(tbb::blocked_range<size_t>(0, fibers.numVertices(), 1 << 16), Range(),
+    [&](const tbb::blocked_range<size_t>& r, Range acc) {
+      for (size_t v = r.begin(); v < r.end(); ++v) {
+        const float* q = fibers.vertex(v);
+        if (finite3(q)) {
+          for (int k = 0; k < 3; ++k) {
+            acc.lo = std::min(acc.lo, double(q[k]));
+            acc.hi = std::max(acc.hi, double(q[k]));
+          }
+        }
+      }
+      return acc;
+    },
+    [](Range a, const Range& b) {
+      a.lo = std::min(a.lo, b.lo);
+      a.hi = std::max(a.hi, b.hi);
+      return a;
+    });
+  const bool any = range.lo <= range.hi;
+  const double lo = any ? range.lo : 0.0, hi = any ? range.hi : 0.0;
   const double reach = std::max(std::abs(lo), std::abs(hi)) / p.voxelSize +
     p.fiberRadius / p.voxelSize + p.closingSteps + p.dilationSteps + 16;
   if (reach > double(1 << 19)) {
@@ -688,20 +700,34 @@ FiberVolume rasterizeFibers(const FiberView& fibers, const std::vector<int64_t>&
 
 double automaticVoxelSize(const FiberView& fibers)
 {
-  double lo[3] = { 0, 0, 0 }, hi[3] = { 0, 0, 0 };
-  bool any = false;
-  for (size_t v = 0; v < fibers.numVertices(); ++v) {
-    const float* q = fibers.vertex(v);
-    if (!detail::finite3(q)) {
-      continue;
-    }
-    for (int k = 0; k < 3; ++k) {
-      lo[k] = any ? std::min(lo[k], double(q[k])) : q[k];
-      hi[k] = any ? std::max(hi[k], double(q[k])) : q[k];
-    }
-    any = true;
-  }
-  const double side = std::max({ hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2] });
+  struct Box {
+    std::array<double, 3> lo{ { std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+      std::numeric_limits<double>::infinity() } };
+    std::array<double, 3> hi{ { -std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+      -std::numeric_limits<double>::infinity() } };
+  };
+  const Box b = tbb::parallel_reduce(tbb::blocked_range<size_t>(0, fibers.numVertices(), 1 << 16), Box(),
+    [&](const tbb::blocked_range<size_t>& r, Box acc) {
+      for (size_t v = r.begin(); v < r.end(); ++v) {
+        const float* q = fibers.vertex(v);
+        if (detail::finite3(q)) {
+          for (size_t k = 0; k < 3; ++k) {
+            acc.lo[k] = std::min(acc.lo[k], double(q[k]));
+            acc.hi[k] = std::max(acc.hi[k], double(q[k]));
+          }
+        }
+      }
+      return acc;
+    },
+    [](Box a, const Box& o) {
+      for (size_t k = 0; k < 3; ++k) {
+        a.lo[k] = std::min(a.lo[k], o.lo[k]);
+        a.hi[k] = std::max(a.hi[k], o.hi[k]);
+      }
+      return a;
+    });
+  const bool any = b.lo[0] <= b.hi[0];
+  const double side = any ? std::max({ b.hi[0] - b.lo[0], b.hi[1] - b.lo[1], b.hi[2] - b.lo[2] }) : 0.0;
   if (!any || !(side > 1e-6)) {
     return 1.0;
   }
