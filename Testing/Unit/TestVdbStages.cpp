@@ -14,6 +14,8 @@
 #include <cmath>
 #include <cstring>
 #include <random>
+#include <utility>
+#include <vector>
 
 namespace {
 
@@ -75,24 +77,28 @@ TEST(VdbStages, SampleWorldMatchesBoxSampler)
 TEST(VdbStages, ClosingNearTheBoundaryEqualsTheWholeBandSweep)
 {
   const fixtures::Fibers f = twoBundles();
-  for (int closing : { 1, 2, 4 }) {
-    for (int dilation : { 0, 1 }) {
-      be::FiberHullParams in;
-      in.voxelSize = 0.5;
-      in.closingSteps = closing;
-      in.dilationSteps = dilation;
-      std::vector<std::string> warnings;
-      const be::FiberHullParams p = be::detail::resolveHullParams(f.view(), in, warnings);
+  // (closing, dilation); closing 0 takes the one-sweep path
+  for (const auto& cd : std::vector<std::pair<int, int>>{ { 0, 1 }, { 0, 2 }, { 1, 0 }, { 1, 1 }, { 2, 0 }, { 2, 1 }, { 4, 0 }, { 4, 1 } }) {
+    const int closing = cd.first, dilation = cd.second;
+    be::FiberHullParams in;
+    in.voxelSize = 0.5;
+    in.closingSteps = closing;
+    in.dilationSteps = dilation;
+    std::vector<std::string> warnings;
+    const be::FiberHullParams p = be::detail::resolveHullParams(f.view(), in, warnings);
+    for (bool narrow : { true, false }) {
       be::detail::Progress prog(nullptr);
-      const be::detail::FiberVolume vol = be::detail::rasterizeFibers(f.view(), {}, p, prog, warnings);
+      const be::detail::FiberVolume vol = be::detail::rasterizeFibers(f.view(), {}, p, prog, warnings, narrow);
       ASSERT_TRUE(vol.hullSdf && vol.fiberSdf);
-      // the reference: both sweepings over the whole band, then the union with the tubes
+      // the reference: the sweepings over the whole band, then the union with the tubes
       const float h = float(p.voxelSize);
       const float bg = vol.fiberSdf->background();
       openvdb::FloatGrid::Ptr ref = openvdb::tools::sdfToSdf(*vol.fiberSdf, float(closing + dilation) * h);
       be::detail::clampLevelSet(*ref, bg);
-      ref = openvdb::tools::sdfToSdf(*ref, float(-closing) * h);
-      be::detail::clampLevelSet(*ref, bg);
+      if (closing > 0) {
+        ref = openvdb::tools::sdfToSdf(*ref, float(-closing) * h);
+        be::detail::clampLevelSet(*ref, bg);
+      }
       auto fa = vol.fiberSdf->getConstAccessor();
       auto ha = vol.hullSdf->getConstAccessor();
       size_t near = 0, signs = 0;
@@ -100,20 +106,25 @@ TEST(VdbStages, ClosingNearTheBoundaryEqualsTheWholeBandSweep)
         const openvdb::Coord c = it.getCoord();
         const float want = std::min(*it, fa.getValue(c));
         const float got = ha.getValue(c);
-        // every voxel: the same side; within 2 voxels of the surface: the same value
+        // every voxel: the same side; within 2 voxels of the surface (narrow) or anywhere
+        // (whole band): the same value
         ASSERT_EQ(got < 0, want < 0) << "closing " << closing << " dilation " << dilation << " at " << c;
         ++signs;
-        if (std::abs(want) < 2 * h) {
-          ASSERT_TRUE(sameBits(got, want)) << "closing " << closing << " dilation " << dilation << " at " << c
-                                           << ": " << got << " vs " << want;
+        if (!narrow || std::abs(want) < 2 * h) {
+          ASSERT_TRUE(sameBits(got, want)) << "closing " << closing << " dilation " << dilation << " narrow " << narrow
+                                           << " at " << c << ": " << got << " vs " << want;
           ++near;
         }
       }
-      std::printf("closing %d, dilation %d: %zu voxels compared for sign, %zu near the surface for value; "
-                  "hull band %zu of %zu voxels\n",
-        closing, dilation, signs, near, size_t(vol.hullSdf->activeVoxelCount()), size_t(ref->activeVoxelCount()));
+      std::printf("closing %d, dilation %d, %s: %zu voxels compared for sign, %zu for value; hull band %zu of %zu voxels\n",
+        closing, dilation, narrow ? "narrow" : "whole band", signs, near, size_t(vol.hullSdf->activeVoxelCount()),
+        size_t(ref->activeVoxelCount()));
       EXPECT_GT(near, 1000u);
-      EXPECT_LT(vol.hullSdf->activeVoxelCount(), ref->activeVoxelCount());
+      if (narrow) {
+        EXPECT_LT(vol.hullSdf->activeVoxelCount(), ref->activeVoxelCount());
+      } else {
+        EXPECT_EQ(vol.hullSdf->activeVoxelCount(), ref->activeVoxelCount());
+      }
     }
   }
 }

@@ -127,7 +127,9 @@ BundleIntersectionResult intersectBundles(const MeshView& hullIn, const FiberVie
     FiberHullParams fp = params.fiberHull;
     fp.voxelSize = h;
     fp = resolveHullParams(*otherFibers, fp, res.warnings);
-    FiberVolume vol = rasterizeFibers(*otherFibers, {}, fp, prog, res.warnings);
+    // the whole band: the Overlap array samples this grid at hull vertices away from its
+    // surface, so its values (not only its signs) count there
+    FiberVolume vol = rasterizeFibers(*otherFibers, {}, fp, prog, res.warnings, false);
     if (!vol.hullSdf) {
       throw GeometryError("the second bundle's fibers have no finite points");
     }

@@ -31,6 +31,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <unordered_map>
 
@@ -335,13 +336,15 @@ void sweepClosestSegments(PackedTree& tree, const Segments& seg, int maxIteratio
   }
 }
 
-/// The part of the band the closing's fast sweepings need: the voxels within `inner` voxels
-/// inside, and `outer` voxels outside, the boundary of the dilated set {phi < r voxels}
-/// (deeper voxels, L-infinity, found by eroding a bit mask, lie downwind of every voxel
-/// kept, so leaving them out changes no value kept). Only the closing's zero crossing, about
-/// c voxels inside that boundary, and the values a few voxels around it are used later;
-/// the rest is left as inactive inside / outside (signed background).
-openvdb::FloatGrid::Ptr sweepDomain(const openvdb::FloatGrid& phi, int r, int inner, int outer)
+/// The part of the band the closing's fast sweepings need for the surface: the voxels within
+/// `inner` voxels (L-infinity: an eroded bit mask) inside, and `outer` voxels outside, the
+/// boundary of the dilated set {phi < r voxels}; the rest becomes inactive inside / outside
+/// (signed background). The sweeps reach a voxel from the side nearer the iso level, so the
+/// values near the closing's zero crossing (about c voxels inside that boundary) do not
+/// depend on the voxels left out: within 2 voxels of the surface they equal the whole-band
+/// sweep's (VdbStages.ClosingNearTheBoundaryEqualsTheWholeBandSweep); farther away the
+/// magnitudes may differ (the signs do not). *bytes: the grids this adds while it runs.
+openvdb::FloatGrid::Ptr sweepDomain(const openvdb::FloatGrid& phi, int r, int inner, int outer, size_t* bytes)
 {
   const float h = float(phi.voxelSize()[0]);
   const float iso = float(r) * h, far = float(r + outer) * h;
@@ -371,6 +374,9 @@ openvdb::FloatGrid::Ptr sweepDomain(const openvdb::FloatGrid& phi, int r, int in
       }
     }
   });
+  if (bytes) {
+    *bytes = size_t(deep.memUsage() + dom->memUsage());
+  }
   openvdb::tools::pruneLevelSet(dom->tree());
   return dom;
 }
@@ -458,7 +464,7 @@ FiberHullParams resolveHullParams(const FiberView& fibers, const FiberHullParams
 }
 
 FiberVolume rasterizeFibers(const FiberView& fibers, const std::vector<int64_t>& fiberIds,
-  const FiberHullParams& p, Progress& prog, std::vector<std::string>& warnings)
+  const FiberHullParams& p, Progress& prog, std::vector<std::string>& warnings, bool narrowClosing)
 {
   FiberVolume out;
   const double h = p.voxelSize, invH = 1.0 / h;
@@ -627,15 +633,17 @@ FiberVolume rasterizeFibers(const FiberView& fibers, const std::vector<int64_t>&
   {
     using FLeaf = openvdb::FloatTree::LeafNodeType;
     const size_t packedBytes = size_t(packed->memUsage());
-    std::vector<PackedTree::LeafNodeType*> leaves;
-    packed->stealNodes(leaves, kNone, false);
+    std::vector<PackedTree::LeafNodeType*> stolen;
+    packed->stealNodes(stolen, kNone, false);
     packed.reset();
-    std::vector<FLeaf*> converted(leaves.size(), nullptr);
+    // owned, so that nothing leaks if an allocation fails
+    std::vector<std::unique_ptr<PackedTree::LeafNodeType>> leaves(stolen.begin(), stolen.end());
+    std::vector<std::unique_ptr<FLeaf>> converted(leaves.size());
     tbb::parallel_for(tbb::blocked_range<size_t>(0, leaves.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
       size_t in = 0;
       for (size_t i = r.begin(); i < r.end(); ++i) {
-        const PackedTree::LeafNodeType* src = leaves[i];
-        FLeaf* leaf = new FLeaf(src->origin(), bg, false);
+        const PackedTree::LeafNodeType* src = leaves[i].get();
+        std::unique_ptr<FLeaf> leaf(new FLeaf(src->origin(), bg, false));
         leaf->setValueMask(src->getValueMask());
         float* v = leaf->buffer().data();
         for (auto it = src->cbeginValueOn(); it; ++it) {
@@ -644,14 +652,14 @@ FiberVolume rasterizeFibers(const FiberView& fibers, const std::vector<int64_t>&
           v[it.pos()] = d;
           in += d < 0 ? 1 : 0;
         }
-        delete src;
-        leaves[i] = nullptr;
-        converted[i] = leaf;
+        leaves[i].reset();
+        converted[i] = std::move(leaf);
       }
       insideCount += in;
     });
-    for (FLeaf* leaf : converted) {
-      ftree->addLeaf(leaf);
+    for (std::unique_ptr<FLeaf>& leaf : converted) {
+      ftree->addLeaf(leaf.get());
+      leaf.release();
     }
     out.peakGridBytes = packedBytes; // (float leaves replace packed ones as they are made)
   }
@@ -665,7 +673,18 @@ FiberVolume rasterizeFibers(const FiberView& fibers, const std::vector<int64_t>&
   // --- closing by c voxels and dilation by d ----------------------------------------------
   const int c = p.closingSteps, d = p.dilationSteps;
   if (c + d > 0 && insideCount > 0) {
-    openvdb::FloatGrid::Ptr psi = openvdb::tools::sdfToSdf(*sweepDomain(*out.fiberSdf, c + d, c + 3, 3), float((c + d) * h));
+    // With narrowClosing, the sweeps run only near the dilated boundary (values exact near the
+    // hull's surface, which is all the mesh needs); otherwise over the whole band (values
+    // exact to +-band everywhere, for callers that read them away from the surface).
+    openvdb::FloatGrid::Ptr psi;
+    if (narrowClosing) {
+      size_t domainBytes = 0;
+      openvdb::FloatGrid::Ptr dom = sweepDomain(*out.fiberSdf, c + d, c + 3, 3, &domainBytes);
+      out.peakGridBytes = std::max(out.peakGridBytes, size_t(out.fiberSdf->memUsage()) + domainBytes);
+      psi = openvdb::tools::sdfToSdf(*dom, float((c + d) * h));
+    } else {
+      psi = openvdb::tools::sdfToSdf(*out.fiberSdf, float((c + d) * h));
+    }
     clampLevelSet(*psi, bg);
     prog.report(0.85);
     if (c > 0) {

@@ -506,9 +506,10 @@ size_t countSelfIntersections(const TriangleMesh& m, size_t stopAfter, std::vect
               continue;
             }
             const D3 B[3] = { P(tb[0]), P(tb[1]), P(tb[2]) };
-            // Bounding boxes apart (most pairs in a cell): separated, without the axis tests.
-            // The box axes are not among those, but a gap along one leaves at least that gap
-            // along the best of them, so the answer is the same.
+            // Bounding boxes apart (most pairs in a cell): the triangles are apart, so the axis
+            // tests (complete for triangles with area) would find a separating axis too; they
+            // are skipped. (A zero-area triangle, which those tests cannot separate from
+            // anything, now counts as apart from triangles whose boxes its box misses.)
             bool apart = false;
             for (int c = 0; c < 3 && !apart; ++c) {
               apart = std::max({ B[0][size_t(c)], B[1][size_t(c)], B[2][size_t(c)] }) < alo[size_t(c)] ||

@@ -16,9 +16,9 @@ namespace detail {
 /// Fibers rasterized and closed. fiberSdf: distance to the fiber polylines minus the radius
 /// (mm; negative inside the tubes), exact up to the closest-segment propagation, in a band
 /// reaching `band` mm outside the tubes. hullSdf: signed distance of the closed (and dilated)
-/// fiber volume united with the tubes, in a narrow band (active up to c+3 voxels inside and 3
-/// outside the dilated boundary; deeper inside inactive at -band, as every inactive value
-/// carries the side). Both background +band.
+/// fiber volume united with the tubes, in a band (with narrowClosing, active only up to c+3
+/// voxels inside and 3 outside the dilated boundary; deeper inside inactive at -band, as
+/// every inactive value carries the side). Both background +band.
 struct FiberVolume {
   openvdb::FloatGrid::Ptr fiberSdf;
   openvdb::FloatGrid::Ptr hullSdf;
@@ -38,8 +38,12 @@ FiberHullParams resolveHullParams(const FiberView& fibers, const FiberHullParams
 
 /// Rasterizes the given fibers (all when fiberIds is empty) and builds both volumes. Progress
 /// fills prog's current range. Returns empty grids (null) when no fiber has a finite point.
+/// narrowClosing: the closing's sweeps run only near the dilated boundary, so hullSdf's
+/// values are those of the whole-band sweep within 2 voxels of its surface (enough for the
+/// mesh), and only its signs beyond; false sweeps the whole band (values to +-band).
 FiberVolume rasterizeFibers(const FiberView& fibers, const std::vector<int64_t>& fiberIds,
-  const FiberHullParams& resolved, Progress& prog, std::vector<std::string>& warnings);
+  const FiberHullParams& resolved, Progress& prog, std::vector<std::string>& warnings,
+  bool narrowClosing = true);
 
 /// Marching tetrahedra (Kuhn's six-tetrahedron split of every cube, which conforms across
 /// cubes) on the zero level set of sdf: a closed, manifold, non-self-intersecting surface,
