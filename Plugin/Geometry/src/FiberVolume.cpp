@@ -16,11 +16,13 @@
 #include <openvdb/tools/FastSweeping.h>
 #include <openvdb/tools/LevelSetUtil.h>
 #include <openvdb/tools/Morphology.h>
+#include <openvdb/tools/Prune.h>
 #include <openvdb/tree/LeafManager.h>
 
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 #include <tbb/partitioner.h>
 
 #include <algorithm>
@@ -29,6 +31,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <unordered_map>
 
@@ -101,21 +104,43 @@ inline int floorInt(double x)
   return i - (double(i) > x ? 1 : 0);
 }
 
+/// k / n for the sample counts short segments need (the division, done once).
+struct SampleFractions {
+  static constexpr int kMax = 32;
+  std::array<std::array<double, kMax + 1>, kMax + 1> t{};
+  SampleFractions()
+  {
+    for (int n = 1; n <= kMax; ++n) {
+      for (int k = 0; k <= n; ++k) {
+        t[size_t(n)][size_t(k)] = double(k) / n;
+      }
+    }
+  }
+};
+const SampleFractions kFractions;
+
 template <typename Acc>
 void stampSegment(Acc& acc, uint32_t s, const double* a, const double* b)
 {
   const double d[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
-  const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  const double dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+  const double len = std::sqrt(dd);
   const int n = std::max(1, int(std::ceil(len * 2.0))); // samples at most half a voxel apart
+  const double* frac = n <= SampleFractions::kMax ? kFractions.t[size_t(n)].data() : nullptr;
   openvdb::Coord prev(std::numeric_limits<int>::max());
   for (int k = 0; k <= n; ++k) {
-    const double t = double(k) / n;
+    const double t = frac ? frac[k] : double(k) / n;
     const openvdb::Coord c(floorInt(a[0] + t * d[0] + 0.5), floorInt(a[1] + t * d[1] + 0.5), floorInt(a[2] + t * d[2] + 0.5));
     if (c == prev) {
       continue;
     }
     prev = c;
-    const int64_t v = pack(segDist2(c[0], c[1], c[2], a, b), s);
+    // segDist2 with the segment's terms hoisted (the same operations, so the same values)
+    const double w0 = c[0] - a[0], w1 = c[1] - a[1], w2 = c[2] - a[2];
+    double u = dd > 0 ? (w0 * d[0] + w1 * d[1] + w2 * d[2]) / dd : 0.0;
+    u = u < 0 ? 0 : (u > 1 ? 1 : u);
+    const double e0 = w0 - u * d[0], e1 = w1 - u * d[1], e2 = w2 - u * d[2];
+    const int64_t v = pack(e0 * e0 + e1 * e1 + e2 * e2, s);
     if (v < acc.getValue(c)) {
       acc.setValue(c, v);
     }
@@ -311,6 +336,51 @@ void sweepClosestSegments(PackedTree& tree, const Segments& seg, int maxIteratio
   }
 }
 
+/// The part of the band the closing's fast sweepings need for the surface: the voxels within
+/// `inner` voxels (L-infinity: an eroded bit mask) inside, and `outer` voxels outside, the
+/// boundary of the dilated set {phi < r voxels}; the rest becomes inactive inside / outside
+/// (signed background). The sweeps reach a voxel from the side nearer the iso level, so the
+/// values near the closing's zero crossing (about c voxels inside that boundary) do not
+/// depend on the voxels left out: within 2 voxels of the surface they equal the whole-band
+/// sweep's (VdbStages.ClosingNearTheBoundaryEqualsTheWholeBandSweep); farther away the
+/// magnitudes may differ (the signs do not). *bytes: the grids this adds while it runs.
+openvdb::FloatGrid::Ptr sweepDomain(const openvdb::FloatGrid& phi, int r, int inner, int outer, size_t* bytes)
+{
+  const float h = float(phi.voxelSize()[0]);
+  const float iso = float(r) * h, far = float(r + outer) * h;
+  const float bg = phi.background();
+  openvdb::BoolTree deep(phi.tree(), false, openvdb::TopologyCopy());
+  {
+    openvdb::tree::LeafManager<openvdb::BoolTree> mgr(deep);
+    mgr.foreach([&](openvdb::BoolTree::LeafNodeType& leaf, size_t) {
+      const auto* src = phi.tree().probeConstLeaf(leaf.origin());
+      for (auto it = leaf.beginValueOn(); it; ++it) {
+        if (!src || src->getValue(it.pos()) >= iso) {
+          it.setValueOff();
+        }
+      }
+    });
+  }
+  openvdb::tools::erodeActiveValues(deep, inner, openvdb::tools::NN_FACE_EDGE_VERTEX, openvdb::tools::IGNORE_TILES);
+  openvdb::FloatGrid::Ptr dom = phi.deepCopy();
+  openvdb::tree::LeafManager<openvdb::FloatTree> mgr(dom->tree());
+  mgr.foreach([&](openvdb::FloatTree::LeafNodeType& leaf, size_t) {
+    const auto* in = deep.probeConstLeaf(leaf.origin());
+    for (auto it = leaf.beginValueOn(); it; ++it) {
+      if (in && in->isValueOn(it.pos())) {
+        leaf.setValueOff(it.pos(), -bg);
+      } else if (*it > far) {
+        leaf.setValueOff(it.pos(), bg);
+      }
+    }
+  });
+  if (bytes) {
+    *bytes = size_t(deep.memUsage() + dom->memUsage());
+  }
+  openvdb::tools::pruneLevelSet(dom->tree());
+  return dom;
+}
+
 } // namespace
 
 void clampLevelSet(openvdb::FloatGrid& grid, float bg)
@@ -358,19 +428,30 @@ FiberHullParams resolveHullParams(const FiberView& fibers, const FiberHullParams
     warnings.push_back("the rasterization radius is below half a voxel: thin fibers may fall between voxel centres");
   }
   // Grid coordinates must stay inside the marching-tetrahedra key range (2^19 per axis).
-  double lo = 0, hi = 0;
-  bool any = false;
-  for (size_t v = 0; v < fibers.numVertices(); ++v) {
-    const float* q = fibers.vertex(v);
-    if (!finite3(q)) {
-      continue;
-    }
-    for (int k = 0; k < 3; ++k) {
-      lo = any ? std::min(lo, double(q[k])) : q[k];
-      hi = any ? std::max(hi, double(q[k])) : q[k];
-      any = true;
-    }
-  }
+  // (in parallel: a pass over every point, 10M in the benchmark)
+  struct Range {
+    double lo = std::numeric_limits<double>::infinity(), hi = -std::numeric_limits<double>::infinity();
+  };
+  const Range range = tbb::parallel_reduce(tbb::blocked_range<size_t>(0, fibers.numVertices(), 1 << 16), Range(),
+    [&](const tbb::blocked_range<size_t>& r, Range acc) {
+      for (size_t v = r.begin(); v < r.end(); ++v) {
+        const float* q = fibers.vertex(v);
+        if (finite3(q)) {
+          for (int k = 0; k < 3; ++k) {
+            acc.lo = std::min(acc.lo, double(q[k]));
+            acc.hi = std::max(acc.hi, double(q[k]));
+          }
+        }
+      }
+      return acc;
+    },
+    [](Range a, const Range& b) {
+      a.lo = std::min(a.lo, b.lo);
+      a.hi = std::max(a.hi, b.hi);
+      return a;
+    });
+  const bool any = range.lo <= range.hi;
+  const double lo = any ? range.lo : 0.0, hi = any ? range.hi : 0.0;
   const double reach = std::max(std::abs(lo), std::abs(hi)) / p.voxelSize +
     p.fiberRadius / p.voxelSize + p.closingSteps + p.dilationSteps + 16;
   if (reach > double(1 << 19)) {
@@ -383,7 +464,7 @@ FiberHullParams resolveHullParams(const FiberView& fibers, const FiberHullParams
 }
 
 FiberVolume rasterizeFibers(const FiberView& fibers, const std::vector<int64_t>& fiberIds,
-  const FiberHullParams& p, Progress& prog, std::vector<std::string>& warnings)
+  const FiberHullParams& p, Progress& prog, std::vector<std::string>& warnings, bool narrowClosing)
 {
   FiberVolume out;
   const double h = p.voxelSize, invH = 1.0 / h;
@@ -480,6 +561,7 @@ FiberVolume rasterizeFibers(const FiberView& fibers, const std::vector<int64_t>&
     singles += single;
     done += r.size();
   }, tbb::static_partitioner());
+  std::vector<int64_t>().swap(order);
   prog.report(0.3);
   prog.stage("stamp segments");
   if (nonFinite) {
@@ -544,25 +626,43 @@ FiberVolume rasterizeFibers(const FiberView& fibers, const std::vector<int64_t>&
   // --- the fibers' signed distance (mm) ---------------------------------------------------
   const float bg = float(bandVox * h);
   const float radius = float(p.fiberRadius);
-  openvdb::FloatTree::Ptr ftree(new openvdb::FloatTree(*packed, bg, openvdb::TopologyCopy()));
+  // Leaf by leaf, each packed leaf freed as its float leaf is made: the two trees never exist
+  // whole at the same time.
+  openvdb::FloatTree::Ptr ftree(new openvdb::FloatTree(bg));
   std::atomic<size_t> insideCount{ 0 };
   {
-    openvdb::tree::LeafManager<openvdb::FloatTree> mgr(*ftree);
-    mgr.foreach([&](openvdb::FloatTree::LeafNodeType& leaf, size_t) {
-      const PackedTree::LeafNodeType* src = packed->probeConstLeaf(leaf.origin());
-      float* v = leaf.buffer().data();
+    using FLeaf = openvdb::FloatTree::LeafNodeType;
+    const size_t packedBytes = size_t(packed->memUsage());
+    std::vector<PackedTree::LeafNodeType*> stolen;
+    packed->stealNodes(stolen, kNone, false);
+    packed.reset();
+    // owned, so that nothing leaks if an allocation fails
+    std::vector<std::unique_ptr<PackedTree::LeafNodeType>> leaves(stolen.begin(), stolen.end());
+    std::vector<std::unique_ptr<FLeaf>> converted(leaves.size());
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, leaves.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
       size_t in = 0;
-      for (auto it = leaf.beginValueOn(); it; ++it) {
-        const int64_t pv = src ? src->getValue(it.pos()) : kNone;
-        float d = pv == kNone ? bg : std::min(bg, float(std::sqrt(double(d2Of(pv))) * h) - radius);
-        v[it.pos()] = d;
-        in += d < 0 ? 1 : 0;
+      for (size_t i = r.begin(); i < r.end(); ++i) {
+        const PackedTree::LeafNodeType* src = leaves[i].get();
+        std::unique_ptr<FLeaf> leaf(new FLeaf(src->origin(), bg, false));
+        leaf->setValueMask(src->getValueMask());
+        float* v = leaf->buffer().data();
+        for (auto it = src->cbeginValueOn(); it; ++it) {
+          const int64_t pv = *it;
+          const float d = pv == kNone ? bg : std::min(bg, float(std::sqrt(double(d2Of(pv))) * h) - radius);
+          v[it.pos()] = d;
+          in += d < 0 ? 1 : 0;
+        }
+        leaves[i].reset();
+        converted[i] = std::move(leaf);
       }
       insideCount += in;
     });
+    for (std::unique_ptr<FLeaf>& leaf : converted) {
+      ftree->addLeaf(leaf.get());
+      leaf.release();
+    }
+    out.peakGridBytes = packedBytes; // (float leaves replace packed ones as they are made)
   }
-  out.peakGridBytes = size_t(packed->memUsage() + ftree->memUsage());
-  packed.reset();
   out.fiberVolume = double(insideCount.load()) * h * h * h;
   out.fiberSdf = openvdb::FloatGrid::create(ftree);
   out.fiberSdf->setTransform(gridTransform(h));
@@ -573,7 +673,18 @@ FiberVolume rasterizeFibers(const FiberView& fibers, const std::vector<int64_t>&
   // --- closing by c voxels and dilation by d ----------------------------------------------
   const int c = p.closingSteps, d = p.dilationSteps;
   if (c + d > 0 && insideCount > 0) {
-    openvdb::FloatGrid::Ptr psi = openvdb::tools::sdfToSdf(*out.fiberSdf, float((c + d) * h));
+    // With narrowClosing, the sweeps run only near the dilated boundary (values exact near the
+    // hull's surface, which is all the mesh needs); otherwise over the whole band (values
+    // exact to +-band everywhere, for callers that read them away from the surface).
+    openvdb::FloatGrid::Ptr psi;
+    if (narrowClosing) {
+      size_t domainBytes = 0;
+      openvdb::FloatGrid::Ptr dom = sweepDomain(*out.fiberSdf, c + d, c + 3, 3, &domainBytes);
+      out.peakGridBytes = std::max(out.peakGridBytes, size_t(out.fiberSdf->memUsage()) + domainBytes);
+      psi = openvdb::tools::sdfToSdf(*dom, float((c + d) * h));
+    } else {
+      psi = openvdb::tools::sdfToSdf(*out.fiberSdf, float((c + d) * h));
+    }
     clampLevelSet(*psi, bg);
     prog.report(0.85);
     if (c > 0) {
@@ -608,20 +719,34 @@ FiberVolume rasterizeFibers(const FiberView& fibers, const std::vector<int64_t>&
 
 double automaticVoxelSize(const FiberView& fibers)
 {
-  double lo[3] = { 0, 0, 0 }, hi[3] = { 0, 0, 0 };
-  bool any = false;
-  for (size_t v = 0; v < fibers.numVertices(); ++v) {
-    const float* q = fibers.vertex(v);
-    if (!detail::finite3(q)) {
-      continue;
-    }
-    for (int k = 0; k < 3; ++k) {
-      lo[k] = any ? std::min(lo[k], double(q[k])) : q[k];
-      hi[k] = any ? std::max(hi[k], double(q[k])) : q[k];
-    }
-    any = true;
-  }
-  const double side = std::max({ hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2] });
+  struct Box {
+    std::array<double, 3> lo{ { std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+      std::numeric_limits<double>::infinity() } };
+    std::array<double, 3> hi{ { -std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+      -std::numeric_limits<double>::infinity() } };
+  };
+  const Box b = tbb::parallel_reduce(tbb::blocked_range<size_t>(0, fibers.numVertices(), 1 << 16), Box(),
+    [&](const tbb::blocked_range<size_t>& r, Box acc) {
+      for (size_t v = r.begin(); v < r.end(); ++v) {
+        const float* q = fibers.vertex(v);
+        if (detail::finite3(q)) {
+          for (size_t k = 0; k < 3; ++k) {
+            acc.lo[k] = std::min(acc.lo[k], double(q[k]));
+            acc.hi[k] = std::max(acc.hi[k], double(q[k]));
+          }
+        }
+      }
+      return acc;
+    },
+    [](Box a, const Box& o) {
+      for (size_t k = 0; k < 3; ++k) {
+        a.lo[k] = std::min(a.lo[k], o.lo[k]);
+        a.hi[k] = std::max(a.hi[k], o.hi[k]);
+      }
+      return a;
+    });
+  const bool any = b.lo[0] <= b.hi[0];
+  const double side = any ? std::max({ b.hi[0] - b.lo[0], b.hi[1] - b.lo[1], b.hi[2] - b.lo[2] }) : 0.0;
   if (!any || !(side > 1e-6)) {
     return 1.0;
   }
