@@ -104,43 +104,21 @@ inline int floorInt(double x)
   return i - (double(i) > x ? 1 : 0);
 }
 
-/// k / n for the sample counts short segments need (the division, done once).
-struct SampleFractions {
-  static constexpr int kMax = 32;
-  std::array<std::array<double, kMax + 1>, kMax + 1> t{};
-  SampleFractions()
-  {
-    for (int n = 1; n <= kMax; ++n) {
-      for (int k = 0; k <= n; ++k) {
-        t[size_t(n)][size_t(k)] = double(k) / n;
-      }
-    }
-  }
-};
-const SampleFractions kFractions;
-
 template <typename Acc>
 void stampSegment(Acc& acc, uint32_t s, const double* a, const double* b)
 {
   const double d[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
-  const double dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-  const double len = std::sqrt(dd);
+  const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
   const int n = std::max(1, int(std::ceil(len * 2.0))); // samples at most half a voxel apart
-  const double* frac = n <= SampleFractions::kMax ? kFractions.t[size_t(n)].data() : nullptr;
   openvdb::Coord prev(std::numeric_limits<int>::max());
   for (int k = 0; k <= n; ++k) {
-    const double t = frac ? frac[k] : double(k) / n;
+    const double t = double(k) / n;
     const openvdb::Coord c(floorInt(a[0] + t * d[0] + 0.5), floorInt(a[1] + t * d[1] + 0.5), floorInt(a[2] + t * d[2] + 0.5));
     if (c == prev) {
       continue;
     }
     prev = c;
-    // segDist2 with the segment's terms hoisted (the same operations, so the same values)
-    const double w0 = c[0] - a[0], w1 = c[1] - a[1], w2 = c[2] - a[2];
-    double u = dd > 0 ? (w0 * d[0] + w1 * d[1] + w2 * d[2]) / dd : 0.0;
-    u = u < 0 ? 0 : (u > 1 ? 1 : u);
-    const double e0 = w0 - u * d[0], e1 = w1 - u * d[1], e2 = w2 - u * d[2];
-    const int64_t v = pack(e0 * e0 + e1 * e1 + e2 * e2, s);
+    const int64_t v = pack(segDist2(c[0], c[1], c[2], a, b), s);
     if (v < acc.getValue(c)) {
       acc.setValue(c, v);
     }
@@ -395,6 +373,31 @@ void clampLevelSet(openvdb::FloatGrid& grid, float bg)
   openvdb::tools::changeLevelSetBackground(grid.tree(), bg);
 }
 
+FiniteBox finiteBox(const FiberView& fibers)
+{
+  // in parallel: a pass over every point (10M in the benchmark)
+  return tbb::parallel_reduce(tbb::blocked_range<size_t>(0, fibers.numVertices(), 1 << 16), FiniteBox(),
+    [&](const tbb::blocked_range<size_t>& r, FiniteBox acc) {
+      for (size_t v = r.begin(); v < r.end(); ++v) {
+        const float* q = fibers.vertex(v);
+        if (finite3(q)) {
+          for (size_t k = 0; k < 3; ++k) {
+            acc.lo[k] = std::min(acc.lo[k], double(q[k]));
+            acc.hi[k] = std::max(acc.hi[k], double(q[k]));
+          }
+        }
+      }
+      return acc;
+    },
+    [](FiniteBox x, const FiniteBox& y) {
+      for (size_t k = 0; k < 3; ++k) {
+        x.lo[k] = std::min(x.lo[k], y.lo[k]);
+        x.hi[k] = std::max(x.hi[k], y.hi[k]);
+      }
+      return x;
+    });
+}
+
 FiberHullParams resolveHullParams(const FiberView& fibers, const FiberHullParams& in, std::vector<std::string>& warnings)
 {
   FiberHullParams p = in;
@@ -428,30 +431,10 @@ FiberHullParams resolveHullParams(const FiberView& fibers, const FiberHullParams
     warnings.push_back("the rasterization radius is below half a voxel: thin fibers may fall between voxel centres");
   }
   // Grid coordinates must stay inside the marching-tetrahedra key range (2^19 per axis).
-  // (in parallel: a pass over every point, 10M in the benchmark)
-  struct Range {
-    double lo = std::numeric_limits<double>::infinity(), hi = -std::numeric_limits<double>::infinity();
-  };
-  const Range range = tbb::parallel_reduce(tbb::blocked_range<size_t>(0, fibers.numVertices(), 1 << 16), Range(),
-    [&](const tbb::blocked_range<size_t>& r, Range acc) {
-      for (size_t v = r.begin(); v < r.end(); ++v) {
-        const float* q = fibers.vertex(v);
-        if (finite3(q)) {
-          for (int k = 0; k < 3; ++k) {
-            acc.lo = std::min(acc.lo, double(q[k]));
-            acc.hi = std::max(acc.hi, double(q[k]));
-          }
-        }
-      }
-      return acc;
-    },
-    [](Range a, const Range& b) {
-      a.lo = std::min(a.lo, b.lo);
-      a.hi = std::max(a.hi, b.hi);
-      return a;
-    });
-  const bool any = range.lo <= range.hi;
-  const double lo = any ? range.lo : 0.0, hi = any ? range.hi : 0.0;
+  const FiniteBox box = finiteBox(fibers);
+  const bool any = box.any();
+  const double lo = any ? std::min({ box.lo[0], box.lo[1], box.lo[2] }) : 0.0;
+  const double hi = any ? std::max({ box.hi[0], box.hi[1], box.hi[2] }) : 0.0;
   const double reach = std::max(std::abs(lo), std::abs(hi)) / p.voxelSize +
     p.fiberRadius / p.voxelSize + p.closingSteps + p.dilationSteps + 16;
   if (reach > double(1 << 19)) {
@@ -719,35 +702,9 @@ FiberVolume rasterizeFibers(const FiberView& fibers, const std::vector<int64_t>&
 
 double automaticVoxelSize(const FiberView& fibers)
 {
-  struct Box {
-    std::array<double, 3> lo{ { std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
-      std::numeric_limits<double>::infinity() } };
-    std::array<double, 3> hi{ { -std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
-      -std::numeric_limits<double>::infinity() } };
-  };
-  const Box b = tbb::parallel_reduce(tbb::blocked_range<size_t>(0, fibers.numVertices(), 1 << 16), Box(),
-    [&](const tbb::blocked_range<size_t>& r, Box acc) {
-      for (size_t v = r.begin(); v < r.end(); ++v) {
-        const float* q = fibers.vertex(v);
-        if (detail::finite3(q)) {
-          for (size_t k = 0; k < 3; ++k) {
-            acc.lo[k] = std::min(acc.lo[k], double(q[k]));
-            acc.hi[k] = std::max(acc.hi[k], double(q[k]));
-          }
-        }
-      }
-      return acc;
-    },
-    [](Box a, const Box& o) {
-      for (size_t k = 0; k < 3; ++k) {
-        a.lo[k] = std::min(a.lo[k], o.lo[k]);
-        a.hi[k] = std::max(a.hi[k], o.hi[k]);
-      }
-      return a;
-    });
-  const bool any = b.lo[0] <= b.hi[0];
-  const double side = any ? std::max({ b.hi[0] - b.lo[0], b.hi[1] - b.lo[1], b.hi[2] - b.lo[2] }) : 0.0;
-  if (!any || !(side > 1e-6)) {
+  const detail::FiniteBox b = detail::finiteBox(fibers);
+  const double side = b.any() ? std::max({ b.hi[0] - b.lo[0], b.hi[1] - b.lo[1], b.hi[2] - b.lo[2] }) : 0.0;
+  if (!b.any() || !(side > 1e-6)) {
     return 1.0;
   }
   return std::max(0.05, side / 100.0);

@@ -7,6 +7,8 @@
 
 #include <openvdb/openvdb.h>
 
+#include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -31,6 +33,16 @@ struct FiberVolume {
   /// leaf; the distance grid with the closed one).
   size_t peakGridBytes = 0;
 };
+
+/// The box of the finite fiber points (any() false when there is none).
+struct FiniteBox {
+  std::array<double, 3> lo{ { std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+    std::numeric_limits<double>::infinity() } };
+  std::array<double, 3> hi{ { -std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+    -std::numeric_limits<double>::infinity() } };
+  bool any() const { return lo[0] <= hi[0]; }
+};
+FiniteBox finiteBox(const FiberView& fibers);
 
 /// Validated, resolved parameters (voxel size and radius filled in). Throws GeometryError.
 FiberHullParams resolveHullParams(const FiberView& fibers, const FiberHullParams& p,
