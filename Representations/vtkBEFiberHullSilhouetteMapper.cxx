@@ -5,6 +5,8 @@
 #include "vtkActor.h"
 #include "vtkCamera.h"
 #include "vtkCompositeDataDisplayAttributes.h"
+#include "vtkCompositeDataIterator.h"
+#include "vtkCompositeDataSet.h"
 #include "vtkMatrix4x4.h"
 #include "vtkObjectFactory.h"
 #include "vtkMatrix3x3.h"
@@ -15,10 +17,13 @@
 #include "vtkOpenGLRenderer.h"
 #include "vtkOpenGLShaderCache.h"
 #include "vtkOpenGLState.h"
+#include "vtkPointSet.h"
+#include "vtkPoints.h"
 #include "vtkPVLODActor.h"
 #include "vtkProperty.h"
 #include "vtkRenderer.h"
 #include "vtkShaderProgram.h"
+#include "vtkSmartPointer.h"
 #include "vtkTextureObject.h"
 #include "vtk_glew.h"
 
@@ -27,6 +32,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <vector>
 
 #include "vtkBEFiberHullSilhouetteFS.h"
 
@@ -190,6 +196,17 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
   };
   const auto t0 = mark(timing);
 
+  // Only the hull's screen rectangle (plus the line width) can hold a silhouette: the edge
+  // pass covers that, and reads the depth texture up to the line width (plus a pixel) beyond
+  // it, so the depth pass clears and draws that much more (in texture pixels).
+  int rect[4] = { x0, y0, w, h };
+  this->ScreenRectangle(ren, data, depth, placement, this->Width + 2.0, rect);
+  const int grow = static_cast<int>(std::ceil(this->Width)) + 1;
+  const int dx0 = std::max(0, rect[0] - x0 - grow);
+  const int dy0 = std::max(0, rect[1] - y0 - grow);
+  const int dx1 = std::min(w, rect[0] - x0 + rect[2] + grow);
+  const int dy1 = std::min(h, rect[1] - y0 + rect[3] + grow);
+
   // 1. the hull's depth, cutaways applied, into a depth-only framebuffer: with no color
   // buffer bound and color writes off, the rasterizer needs none of the shading (on llvmpipe
   // the shader variant drops it), only the cutaways' discards
@@ -205,8 +222,10 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
     vtkOpenGLState::ScopedglDepthFunc depthFunc(ostate);
     vtkOpenGLState::ScopedglEnableDisable depthTest(ostate, GL_DEPTH_TEST);
     vtkOpenGLState::ScopedglEnableDisable blend(ostate, GL_BLEND);
+    vtkOpenGLState::ScopedglEnableDisable scissorTest(ostate, GL_SCISSOR_TEST);
     ostate->vtkglViewport(0, 0, w, h);
-    ostate->vtkglScissor(0, 0, w, h);
+    ostate->vtkglEnable(GL_SCISSOR_TEST);
+    ostate->vtkglScissor(dx0, dy0, std::max(0, dx1 - dx0), std::max(0, dy1 - dy0));
     ostate->vtkglDepthMask(GL_TRUE);
     ostate->vtkglColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
     ostate->vtkglEnable(GL_DEPTH_TEST);
@@ -237,8 +256,6 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
   }
   this->DepthTexture->Activate();
   prog->SetUniformi("beDepth", this->DepthTexture->GetTextureUnit());
-  float texel[2] = { 1.0f / w, 1.0f / h };
-  prog->SetUniform2f("beTexel", texel);
   prog->SetUniformf("beWidth", static_cast<float>(this->Width));
   float color[3] = { static_cast<float>(this->Color[0]), static_cast<float>(this->Color[1]),
     static_cast<float>(this->Color[2]) };
@@ -257,9 +274,6 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
     vtkOpenGLState::ScopedglEnableDisable blend(ostate, GL_BLEND);
     vtkOpenGLState::ScopedglScissor scissor(ostate);
     vtkOpenGLState::ScopedglEnableDisable scissorTest(ostate, GL_SCISSOR_TEST);
-    // Only the hull's screen rectangle (plus the line width) can hold a silhouette.
-    int rect[4] = { x0, y0, w, h };
-    this->ScreenRectangle(ren, depth, placement, rect);
     ostate->vtkglEnable(GL_SCISSOR_TEST);
     ostate->vtkglScissor(rect[0], rect[1], rect[2], rect[3]);
     ostate->vtkglEnable(GL_DEPTH_TEST);
@@ -279,54 +293,112 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
 }
 
 //------------------------------------------------------------------------------
-void vtkBEFiberHullSilhouetteMapper::ScreenRectangle(
-  vtkRenderer* ren, vtkMapper* hull, vtkMatrix4x4* placement, int rect[4])
+void vtkBEFiberHullSilhouetteMapper::ScreenRectangle(vtkRenderer* ren, vtkDataObject* data,
+  vtkMapper* hull, vtkMatrix4x4* placement, double pad, int rect[4])
 {
-  double b[6];
-  hull->GetBounds(b);
-  if (!(b[1] >= b[0]))
-  {
-    return;
-  }
   vtkMatrix4x4* wcvc;
   vtkMatrix3x3* norms;
   vtkMatrix4x4* vcdc;
   vtkMatrix4x4* wcdc;
   static_cast<vtkOpenGLCamera*>(ren->GetActiveCamera())->GetKeyMatrices(ren, wcvc, norms, vcdc, wcdc);
+  // clip = M * (x, y, z, 1) for data points: VTK's key matrices are transposed (display =
+  // point * WCDC), the actor's placement is not
+  double m[4][4];
+  for (int r = 0; r < 4; ++r)
+  {
+    for (int c = 0; c < 4; ++c)
+    {
+      double v = 0.0;
+      for (int k = 0; k < 4; ++k)
+      {
+        v += wcdc->GetElement(k, r) * placement->GetElement(k, c);
+      }
+      m[r][c] = v;
+    }
+  }
+  double lo[2] = { 1e300, 1e300 };
+  double hi[2] = { -1e300, -1e300 };
+  bool behind = false;
+  auto add = [&](double x, double y, double z) {
+    const double cw = m[3][0] * x + m[3][1] * y + m[3][2] * z + m[3][3];
+    if (cw <= 1e-9)
+    {
+      behind = true;
+      return;
+    }
+    const double cx = (m[0][0] * x + m[0][1] * y + m[0][2] * z + m[0][3]) / cw;
+    const double cy = (m[1][0] * x + m[1][1] * y + m[1][2] * z + m[1][3]) / cw;
+    lo[0] = std::min(lo[0], cx);
+    hi[0] = std::max(hi[0], cx);
+    lo[1] = std::min(lo[1], cy);
+    hi[1] = std::max(hi[1], cy);
+  };
+
+  // The projected points bound every triangle's pixels (all in front of the eye); that is
+  // tighter than the projected bounding box, whose corners lie off the surface. Above this
+  // many points (a few ms per frame) the box's eight corners serve instead.
+  constexpr vtkIdType maxPoints = 500000;
+  std::vector<vtkPointSet*> sets;
+  vtkIdType total = 0;
+  if (auto* pset = vtkPointSet::SafeDownCast(data))
+  {
+    sets.push_back(pset);
+  }
+  else if (auto* cds = vtkCompositeDataSet::SafeDownCast(data))
+  {
+    vtkSmartPointer<vtkCompositeDataIterator> it;
+    it.TakeReference(cds->NewIterator());
+    for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+    {
+      if (auto* ps = vtkPointSet::SafeDownCast(it->GetCurrentDataObject()))
+      {
+        sets.push_back(ps);
+      }
+    }
+  }
+  for (vtkPointSet* ps : sets)
+  {
+    total += ps->GetNumberOfPoints();
+  }
+  if (!sets.empty() && total <= maxPoints)
+  {
+    for (vtkPointSet* ps : sets)
+    {
+      vtkPoints* pts = ps->GetPoints();
+      const vtkIdType n = pts ? pts->GetNumberOfPoints() : 0;
+      for (vtkIdType i = 0; i < n && !behind; ++i)
+      {
+        double p[3];
+        pts->GetPoint(i, p);
+        add(p[0], p[1], p[2]);
+      }
+    }
+  }
+  else
+  {
+    double b[6];
+    hull->GetBounds(b);
+    if (!(b[1] >= b[0]))
+    {
+      return;
+    }
+    for (int c = 0; c < 8 && !behind; ++c)
+    {
+      add(b[c & 1], b[2 + ((c >> 1) & 1)], b[4 + ((c >> 2) & 1)]);
+    }
+  }
+  if (behind || !(hi[0] >= lo[0]))
+  {
+    return; // a point behind the eye (or nothing to draw): keep the whole viewport
+  }
   const int x0 = rect[0];
   const int y0 = rect[1];
   const int w = rect[2];
   const int h = rect[3];
-  double lo[2] = { 1e300, 1e300 };
-  double hi[2] = { -1e300, -1e300 };
-  for (int c = 0; c < 8; ++c)
-  {
-    double p[4] = { b[c & 1], b[2 + ((c >> 1) & 1)], b[4 + ((c >> 2) & 1)], 1.0 };
-    double q[4];
-    placement->MultiplyPoint(p, q);
-    // VTK's key matrices are transposed: display = point * WCDC
-    double d[4];
-    for (int j = 0; j < 4; ++j)
-    {
-      d[j] = q[0] * wcdc->GetElement(0, j) + q[1] * wcdc->GetElement(1, j) +
-        q[2] * wcdc->GetElement(2, j) + q[3] * wcdc->GetElement(3, j);
-    }
-    if (d[3] <= 1e-9)
-    {
-      return; // a corner behind the eye: keep the whole viewport
-    }
-    for (int k = 0; k < 2; ++k)
-    {
-      const double px = (k == 0 ? x0 : y0) + 0.5 * (d[k] / d[3] + 1.0) * (k == 0 ? w : h);
-      lo[k] = std::min(lo[k], px);
-      hi[k] = std::max(hi[k], px);
-    }
-  }
-  const double pad = this->Width + 2.0;
-  const int rx0 = std::max(x0, static_cast<int>(std::floor(lo[0] - pad)));
-  const int ry0 = std::max(y0, static_cast<int>(std::floor(lo[1] - pad)));
-  const int rx1 = std::min(x0 + w, static_cast<int>(std::ceil(hi[0] + pad)));
-  const int ry1 = std::min(y0 + h, static_cast<int>(std::ceil(hi[1] + pad)));
+  const int rx0 = std::max(x0, static_cast<int>(std::floor(x0 + 0.5 * (lo[0] + 1.0) * w - pad)));
+  const int ry0 = std::max(y0, static_cast<int>(std::floor(y0 + 0.5 * (lo[1] + 1.0) * h - pad)));
+  const int rx1 = std::min(x0 + w, static_cast<int>(std::ceil(x0 + 0.5 * (hi[0] + 1.0) * w + pad)));
+  const int ry1 = std::min(y0 + h, static_cast<int>(std::ceil(y0 + 0.5 * (hi[1] + 1.0) * h + pad)));
   rect[0] = rx0;
   rect[1] = ry0;
   rect[2] = std::max(0, rx1 - rx0);

@@ -7,10 +7,13 @@
  *  1. draws the hull (the data and cutaway settings of the hull's own vtkBEFiberHullMapper,
  *     full resolution or LOD as the hull actor uses) into a depth texture of the viewport's
  *     size, cutaways applied, so the rims of cuts have edges too;
- *  2. draws one viewport-sized pass (Shaders/vtkBEFiberHullSilhouetteFS.glsl) that marks
- *     pixels where the linearised depth jumps (against the background or by more than
+ *  2. draws one pass over the hull's screen rectangle (the bounds of its projected points,
+ *     grown by the line width; Shaders/vtkBEFiberHullSilhouetteFS.glsl) that marks pixels
+ *     where the linearised depth jumps (against the background or by more than
  *     DepthThreshold relative to a neighbour up to Width pixels away) in Color, writing the
  *     nearer depth, so fibers in front of the hull hide the line and fibers behind do not.
+ * Both passes are scissored to that rectangle (the depth pass a line width more, for the
+ * edge pass's neighbours).
  * Nothing is drawn during hardware selection or with Width 0. Width, Color and DepthThreshold
  * are uniforms.
  */
@@ -87,9 +90,11 @@ protected:
   vtkBEFiberHullSilhouetteMapper();
   ~vtkBEFiberHullSilhouetteMapper() override;
 
-  /// The pixel rectangle (x, y, width, height; in: the viewport) that holds the hull's
-  /// bounding box on screen, grown by the line width; unchanged when a corner is behind the eye.
-  void ScreenRectangle(vtkRenderer* ren, vtkMapper* hull, vtkMatrix4x4* placement, int rect[4]);
+  /// The pixel rectangle (x, y, width, height; in: the viewport) that holds the hull on
+  /// screen (its projected points, or for very large hulls its projected bounding box),
+  /// grown by pad pixels; unchanged when a point is behind the eye.
+  void ScreenRectangle(vtkRenderer* ren, vtkDataObject* data, vtkMapper* hull,
+    vtkMatrix4x4* placement, double pad, int rect[4]);
 
   vtkPVLODActor* HullActor = nullptr;
   vtkDataObject* WholeHull = nullptr;

@@ -31,13 +31,27 @@ uniform vec3 beOverlapColor;
 uniform float beOverlapOpacity;
 uniform float beOverlapWidth;   // pixels
 //BE::UniformFlow
-  // derivatives before any discard
-  float bePlaneDist = dot(bePlaneVC.xyz, beVertexVC.xyz) + bePlaneVC.w;
-  float bePlaneFw = fwidth(bePlaneDist);
-  vec3 beFaceN = normalize(cross(dFdx(beVertexVC.xyz), dFdy(beVertexVC.xyz)));
+  // derivatives before any discard, and only for the mode that needs them (a branch on a
+  // uniform is uniform control flow, so the derivatives stay defined)
+  float bePlaneDist = 0.0;
+  float bePlaneFw = 0.0;
+  if (beMode == 4)
+  {
+    bePlaneDist = dot(bePlaneVC.xyz, beVertexVC.xyz) + bePlaneVC.w;
+    bePlaneFw = fwidth(bePlaneDist);
+  }
+  vec3 beFaceN = vec3(0.0, 0.0, 1.0);
+  if (beMode == 3)
+  {
+    beFaceN = normalize(cross(dFdx(beVertexVC.xyz), dFdy(beVertexVC.xyz)));
+  }
 #ifdef BE_OVERLAP
   float beOv = beOverlapV;
-  float beOvFw = fwidth(beOv);
+  float beOvFw = 0.0;
+  if (beMarkOverlap != 0)
+  {
+    beOvFw = fwidth(beOv);
+  }
 #endif
 //BE::Clip
   // beKeep: 1 where the hull stays, 0 where a cutaway removes it; beEdge: 1 on an outline
@@ -107,7 +121,9 @@ uniform float beOverlapWidth;   // pixels
       float lo = max(beFacing - beFacingSmooth, 0.0);
       float cut = beFacing > lo ? smoothstep(lo, beFacing, facing) : step(beFacing, facing);
       beAlpha *= mix(1.0, beCutOpacity, cut);
-      if (beAlpha < beAlphaCut)
+      // as in the other cuts, what is cut away completely leaves no fragment (no layer for
+      // depth peeling to peel)
+      if (beAlpha <= 0.0 || beAlpha < beAlphaCut)
       {
         discard;
       }

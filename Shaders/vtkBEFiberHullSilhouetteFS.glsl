@@ -1,12 +1,11 @@
 //VTK::System::Dec
-// Fiber Hull silhouettes: a full-viewport pass over the hull's own depth (rendered into a
-// texture just before, cutaways applied). A pixel is on a silhouette where the linearised
-// depth jumps between it and a neighbour up to beWidth pixels away: outer contours, folds
-// and the rims of cuts. The line gets the depth of the nearer side, so fibers in front of the
-// hull hide it and fibers behind do not.
+// Fiber Hull silhouettes: a pass over the hull's screen rectangle that reads the hull's own
+// depth (rendered into a texture just before, cutaways applied). A pixel is on a silhouette
+// where the linearised depth jumps between it and a neighbour up to beWidth pixels away:
+// outer contours, folds and the rims of cuts. The line gets the depth of the nearer side, so
+// fibers in front of the hull hide it and fibers behind do not.
 in vec2 texCoord;
 uniform sampler2D beDepth;
-uniform vec2 beTexel;          // 1 / texture size
 uniform float beWidth;         // pixels
 uniform vec3 beColor;
 uniform float beNear;
@@ -25,33 +24,46 @@ float beLinear(float d)
   return 2.0 * beNear * beFar / (beFar + beNear - z * (beFar - beNear));
 }
 
+// The nearest depth among the eight neighbours at distance dist: the texels a nearest-filtered
+// lookup at texCoord + dist * direction reads, clamped to the texture like ClampToEdge.
+const vec2 beDirs[8] = vec2[8](vec2(1.0, 0.0), vec2(-1.0, 0.0), vec2(0.0, 1.0), vec2(0.0, -1.0),
+  vec2(0.7071, 0.7071), vec2(-0.7071, 0.7071), vec2(0.7071, -0.7071), vec2(-0.7071, -0.7071));
+float beRingMin(vec2 size, ivec2 top, float dist)
+{
+  float m = 1.0;
+  for (int i = 0; i < 8; ++i)
+  {
+    ivec2 q = clamp(ivec2(floor((texCoord + beDirs[i] * dist / size) * size)), ivec2(0), top);
+    m = min(m, texelFetch(beDepth, q, 0).r);
+  }
+  return m;
+}
+
 void main()
 {
   // Only the far side of a jump is marked (the background next to a contour, the farther
   // surface next to a fold), so the line is about beWidth pixels wide; it takes the nearer
   // depth. Eight directions at the full width (and at half of it for wide lines) instead of
-  // the whole disc: the pass is one texture fetch per sample on a software rasterizer.
-  float dc = texture(beDepth, texCoord).r;
+  // the whole disc. All neighbours of a ring lie at the same distance, and the depth jump is
+  // judged against the same linear depth here, so the nearest neighbour alone decides: one
+  // minimum per ring instead of a test per sample.
+  ivec2 size = textureSize(beDepth, 0);
+  ivec2 top = size - ivec2(1);
+  vec2 t = texCoord * vec2(size);
+  ivec2 p = clamp(ivec2(floor(t)), ivec2(0), top);
+  float dc = texelFetch(beDepth, p, 0).r;
   float lc = dc < 1.0 ? beLinear(dc) : 0.0;
   float nearest = 1.0;
-  const vec2 dirs[8] = vec2[8](vec2(1.0, 0.0), vec2(-1.0, 0.0), vec2(0.0, 1.0), vec2(0.0, -1.0),
-    vec2(0.7071, 0.7071), vec2(-0.7071, 0.7071), vec2(0.7071, -0.7071), vec2(-0.7071, -0.7071));
   int rings = beWidth > 1.5 ? 2 : 1;
   for (int k = 0; k < rings; ++k)
   {
     float dist = k == 0 ? beWidth : 0.5 * beWidth;
-    for (int i = 0; i < 8; ++i)
+    float dn = beRingMin(vec2(size), top, dist);
+    // hull there (nearer than here), and here background or a jump larger than a slanted
+    // surface gives
+    if (dn < 1.0 && dn < dc && (dc >= 1.0 || lc - beLinear(dn) > beThreshold * lc * dist))
     {
-      float dn = texture(beDepth, texCoord + dirs[i] * dist * beTexel).r;
-      if (dn >= 1.0 || dn >= dc)
-      {
-        continue;
-      }
-      // background here and hull there, or a jump larger than a slanted surface gives
-      if (dc >= 1.0 || lc - beLinear(dn) > beThreshold * lc * dist)
-      {
-        nearest = min(nearest, dn);
-      }
+      nearest = min(nearest, dn);
     }
   }
   if (nearest >= 1.0)
