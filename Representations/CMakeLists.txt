@@ -31,6 +31,7 @@ endforeach()
 list(APPEND classes
   vtkBEFiberHullMapper
   vtkBEFiberHullSilhouetteMapper
+  vtkBEFiberHullOverlayActor
   vtkBEFiberHullRepresentation)
 list(APPEND private_sources vtkBEFiberHullMapperHelper.cxx)
 list(APPEND private_headers vtkBEFiberHullMapperHelper.h)

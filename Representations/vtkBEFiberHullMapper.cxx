@@ -94,6 +94,22 @@ bool vtkBEFiberHullMapper::NeedsTranslucency() const
 }
 
 //------------------------------------------------------------------------------
+bool vtkBEFiberHullMapper::BackFacesCanBeTranslucent() const
+{
+  if (this->DitheredTransparency)
+  {
+    return false;
+  }
+  if (this->IntersectionMarking && this->IntersectionOpacity > 0.0 &&
+    this->IntersectionOpacity < 1.0)
+  {
+    return true;
+  }
+  return (this->CutawayMode == MARKER || this->CutawayMode == PLANE) &&
+    this->CutawayOpacity > 0.0 && this->CutawayOpacity < 1.0;
+}
+
+//------------------------------------------------------------------------------
 void vtkBEFiberHullMapper::CopyHullSettings(vtkBEFiberHullMapper* o)
 {
   this->SetCutawayMode(o->CutawayMode);

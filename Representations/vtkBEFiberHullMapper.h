@@ -172,6 +172,26 @@ public:
   /// representation then sends the hull to the translucent pass).
   bool NeedsTranslucency() const;
 
+  /// True when the current settings can make back faces (the inner wall) partly
+  /// transparent too, not only the outer wall (marker and plane cuts with a cutaway
+  /// opacity, intersection marking).
+  bool BackFacesCanBeTranslucent() const;
+
+  ///@{
+  /// Which fragments a draw keeps (set by the silhouette mapper for the blended route; not a
+  /// user setting, not copied by CopyHullSettings): ALL_FRAGMENTS (default), OPAQUE_ONLY
+  /// (what ends fully opaque, outlines included) or TRANSLUCENT_ONLY (opacity strictly
+  /// between 0 and 1).
+  enum RenderLayers
+  {
+    ALL_FRAGMENTS = 0,
+    OPAQUE_ONLY = 1,
+    TRANSLUCENT_ONLY = 2
+  };
+  void SetRenderLayer(int layer) { this->RenderLayer = layer; }
+  int GetRenderLayer() const { return this->RenderLayer; }
+  ///@}
+
   /// Copies every cutaway and marking setting from another hull mapper.
   void CopyHullSettings(vtkBEFiberHullMapper* other);
 
@@ -212,6 +232,7 @@ protected:
   double IntersectionColor[3] = { 0.55, 0.8, 1.0 };
   double IntersectionWidth = 3.0;
   double AlphaCut = 0.0;
+  int RenderLayer = ALL_FRAGMENTS;
   bool DitheredTransparency = false;
   int ShaderBuilds = 0;
   int BufferBuilds = 0;

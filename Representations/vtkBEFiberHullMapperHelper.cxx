@@ -122,8 +122,9 @@ void vtkBEFiberHullMapperHelper::ReplaceShaderValues(
     ShaderSection(vtkBEFiberHullFS, "UniformFlow") + "//VTK::UniformFlow::Impl");
   vtkShaderProgram::Substitute(
     FS, "//VTK::Clip::Impl", "//VTK::Clip::Impl\n" + ShaderSection(vtkBEFiberHullFS, "Clip"));
-  vtkShaderProgram::Substitute(
-    FS, "//VTK::Light::Impl", "//VTK::Light::Impl\n" + ShaderSection(vtkBEFiberHullFS, "Light"));
+  vtkShaderProgram::Substitute(FS, "//VTK::Light::Impl",
+    ShaderSection(vtkBEFiberHullFS, "Layer") + "//VTK::Light::Impl\n" +
+      ShaderSection(vtkBEFiberHullFS, "Light"));
   shaders[vtkShader::Vertex]->SetSource(VS);
   shaders[vtkShader::Fragment]->SetSource(FS);
 
@@ -211,6 +212,8 @@ void vtkBEFiberHullMapperHelper::SetMapperShaderParameters(
   setf("beCutOpacity", p->GetCutawayOpacity());
   setf("beAlphaCut", p->GetAlphaCut());
   seti("beDither", p->GetDitheredTransparency() ? 1 : 0);
+  // hardware selection draws everything, whatever route the frame takes
+  seti("beLayer", ren->GetSelector() ? 0 : p->GetRenderLayer());
   seti("beMarkOverlap", p->GetIntersectionMarking() ? 1 : 0);
   set3("beOverlapColor", p->GetIntersectionColor());
   setf("beOverlapOpacity", p->GetIntersectionOpacity());

@@ -1,6 +1,7 @@
 #include "vtkBEFiberHullRepresentation.h"
 
 #include "vtkBEFiberHullMapper.h"
+#include "vtkBEFiberHullOverlayActor.h"
 #include "vtkBEFiberHullSilhouetteMapper.h"
 
 #include "vtkActor.h"
@@ -9,6 +10,7 @@
 #include "vtkInformation.h"
 #include "vtkPVRenderView.h"
 #include "vtkPVRenderViewDataDeliveryManager.h"
+#include "vtkProcessModule.h"
 #include "vtkRenderer.h"
 
 namespace
@@ -49,7 +51,7 @@ vtkBEFiberHullRepresentation::vtkBEFiberHullRepresentation()
 
   this->SilhouetteMapper = vtkBEFiberHullSilhouetteMapper::New();
   this->SilhouetteMapper->SetHull(this->Actor, Hull(this->Mapper), Hull(this->LODMapper));
-  this->SilhouetteActor = vtkActor::New();
+  this->SilhouetteActor = vtkBEFiberHullOverlayActor::New();
   this->SilhouetteActor->SetMapper(this->SilhouetteMapper);
   this->SilhouetteActor->SetPickable(0);
   this->SilhouetteActor->SetVisibility(0);
@@ -115,6 +117,10 @@ int vtkBEFiberHullRepresentation::ProcessViewRequest(
   }
   else if (request_type == vtkPVView::REQUEST_RENDER())
   {
+    // a hull split across rendering ranks must go through depth peeling (ordered
+    // compositing), not the blended route
+    vtkProcessModule* pm = vtkProcessModule::GetProcessModule();
+    this->SilhouetteMapper->SetDistributed(pm && pm->GetNumberOfLocalPartitions() > 1);
     this->SilhouetteMapper->SetWholeHull(vtkPVView::GetDeliveredPiece(inInfo, this, 1),
       vtkPVView::GetDeliveredPieceLOD(inInfo, this, 1));
   }
@@ -259,6 +265,14 @@ void vtkBEFiberHullRepresentation::SetSilhouetteColor(double r, double g, double
 void vtkBEFiberHullRepresentation::SetSilhouetteDepthThreshold(double t)
 {
   this->SilhouetteMapper->SetDepthThreshold(t);
+}
+void vtkBEFiberHullRepresentation::SetAlwaysDepthPeel(bool on)
+{
+  this->SilhouetteMapper->SetAlwaysDepthPeel(on);
+}
+int vtkBEFiberHullRepresentation::GetTranslucencyRoute()
+{
+  return this->SilhouetteMapper->GetTranslucencyRoute();
 }
 
 //------------------------------------------------------------------------------

@@ -64,6 +64,15 @@ public:
   void SetSilhouetteDepthThreshold(double t);
   ///@}
 
+  ///@{
+  /// Partial opacity always through ParaView's depth peeling, also when this hull is the
+  /// only translucent object (where it is otherwise blended after the opaque pass, see
+  /// vtkBEFiberHullSilhouetteMapper::PrepareFrame). Default off. The route the last frame
+  /// took: 0 opaque, 1 blended, 2 depth peeling (for tests).
+  void SetAlwaysDepthPeel(bool on);
+  int GetTranslucencyRoute();
+  ///@}
+
   void SetVisibility(bool val) override;
 
   /// Besides the superclass's delivery, the hull goes to every rendering process a second

@@ -1,6 +1,7 @@
 #include "vtkBEFiberHullSilhouetteMapper.h"
 
 #include "vtkBEFiberHullMapper.h"
+#include "vtkBEFiberHullOverlayActor.h"
 
 #include "vtkActor.h"
 #include "vtkCamera.h"
@@ -20,10 +21,12 @@
 #include "vtkPointSet.h"
 #include "vtkPoints.h"
 #include "vtkPVLODActor.h"
+#include "vtkPropCollection.h"
 #include "vtkProperty.h"
 #include "vtkRenderer.h"
 #include "vtkShaderProgram.h"
 #include "vtkSmartPointer.h"
+#include "vtkTexture.h"
 #include "vtkTextureObject.h"
 #include "vtk_glew.h"
 
@@ -109,6 +112,207 @@ void vtkBEFiberHullSilhouetteMapper::ReleaseGraphicsResources(vtkWindow* win)
 }
 
 //------------------------------------------------------------------------------
+void vtkBEFiberHullSilhouetteMapper::FollowPlacement(vtkActor* actor, vtkMatrix4x4* placement)
+{
+  // the hull actor's placement, without touching the matrix when it did not change
+  this->HullActor->GetMatrix(placement);
+  vtkMatrix4x4* current = actor->GetUserMatrix();
+  bool same = current != nullptr;
+  for (int i = 0; same && i < 16; ++i)
+  {
+    same = current->GetElement(i / 4, i % 4) == placement->GetElement(i / 4, i % 4);
+  }
+  if (!same)
+  {
+    vtkNew<vtkMatrix4x4> copy;
+    copy->DeepCopy(placement);
+    actor->SetUserMatrix(copy);
+  }
+}
+
+//------------------------------------------------------------------------------
+bool vtkBEFiberHullSilhouetteMapper::HullNeedsTranslucency() const
+{
+  return this->HullActor && this->HullMapper && this->HullActor->GetVisibility() &&
+    this->HullMapper->NeedsTranslucency();
+}
+
+//------------------------------------------------------------------------------
+void vtkBEFiberHullSilhouetteMapper::PrepareFrame(vtkRenderer* ren, vtkActor* self)
+{
+  if (ren->GetSelector() || !this->HullActor || !this->HullMapper)
+  {
+    return; // a selection renders with whatever the last frame decided
+  }
+  const bool wants = this->HullNeedsTranslucency();
+  bool blended = wants && !this->AlwaysDepthPeel && !this->Distributed &&
+    this->HullActor->GetProperty()->GetOpacity() >= 1.0 &&
+    !this->HullMapper->HasTranslucentPolygonalGeometry() &&
+    !(this->HullLODMapper && this->HullActor->GetEnableLOD() &&
+      this->HullLODMapper->HasTranslucentPolygonalGeometry());
+  if (blended)
+  {
+    // Nothing else may need the translucent pass or blend after it, and the hull's actor
+    // must render after this one (so the route is set before it draws).
+    int index = 0;
+    int selfIndex = -1;
+    int hullIndex = -1;
+    vtkPropCollection* props = ren->GetViewProps();
+    vtkCollectionSimpleIterator it;
+    props->InitTraversal(it);
+    for (vtkProp* p = props->GetNextProp(it); p && blended; p = props->GetNextProp(it), ++index)
+    {
+      if (p == self)
+      {
+        selfIndex = index;
+      }
+      else if (p == this->HullActor)
+      {
+        hullIndex = index;
+      }
+      else if (!p->GetVisibility())
+      {
+        continue;
+      }
+      else if (auto* other = vtkBEFiberHullOverlayActor::SafeDownCast(p))
+      {
+        auto* m = vtkBEFiberHullSilhouetteMapper::SafeDownCast(other->GetMapper());
+        blended = !(m && m->HullNeedsTranslucency());
+      }
+      else if (p->IsA("vtkVolume") || p->HasTranslucentPolygonalGeometry())
+      {
+        blended = false;
+      }
+    }
+    blended = blended && selfIndex >= 0 && hullIndex > selfIndex;
+  }
+  this->Route = !wants ? 0 : (blended ? 1 : 2);
+  const bool force = wants && !blended;
+  if ((this->HullActor->GetForceTranslucent() != 0) != force)
+  {
+    this->HullActor->SetForceTranslucent(force);
+  }
+  const int layer =
+    blended ? vtkBEFiberHullMapper::OPAQUE_ONLY : vtkBEFiberHullMapper::ALL_FRAGMENTS;
+  this->HullMapper->SetRenderLayer(layer);
+  if (this->HullLODMapper)
+  {
+    this->HullLODMapper->SetRenderLayer(layer);
+  }
+}
+
+//------------------------------------------------------------------------------
+bool vtkBEFiberHullSilhouetteMapper::RenderBlended(vtkRenderer* ren)
+{
+  if (this->Route != 1 || ren->GetSelector() || !this->HullActor || !this->HullMapper ||
+    !this->HullActor->GetVisibility())
+  {
+    return false;
+  }
+  const bool lod = this->HullActor->GetEnableLOD() != 0 && this->HullLODMapper;
+  vtkBEFiberHullMapper* source = lod ? this->HullLODMapper : this->HullMapper;
+  if (!source->GetInputDataObject(0, 0))
+  {
+    return false;
+  }
+  // The hull actor's look on an OpenGL actor of our own (mappers need one; ParaView's LOD
+  // actor draws through a private one too). Its property is not rendered: that would set
+  // the face culling this pass chooses itself.
+  vtkActor* actor = this->BlendActor;
+  actor->SetProperty(this->HullActor->GetProperty());
+  actor->SetBackfaceProperty(this->HullActor->GetBackfaceProperty());
+  actor->SetShaderProperty(this->HullActor->GetShaderProperty());
+  actor->SetTexture(this->HullActor->GetTexture());
+  vtkNew<vtkMatrix4x4> placement;
+  this->FollowPlacement(actor, placement);
+  vtkTexture* texture = this->HullActor->GetTexture();
+  if (texture)
+  {
+    texture->Render(ren);
+  }
+  static const bool timing = std::getenv("BE_SILHOUETTE_TIMING") != nullptr;
+  if (timing)
+  {
+    glFinish();
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+
+  vtkOpenGLRenderWindow* win = static_cast<vtkOpenGLRenderWindow*>(ren->GetRenderWindow());
+  vtkOpenGLState* ostate = win->GetState();
+  vtkOpenGLState::ScopedglDepthMask depthMask(ostate);
+  vtkOpenGLState::ScopedglDepthFunc depthFunc(ostate);
+  vtkOpenGLState::ScopedglBlendFuncSeparate blendFunc(ostate);
+  vtkOpenGLState::ScopedglEnableDisable depthTest(ostate, GL_DEPTH_TEST);
+  vtkOpenGLState::ScopedglEnableDisable blend(ostate, GL_BLEND);
+  vtkOpenGLState::ScopedglEnableDisable cull(ostate, GL_CULL_FACE);
+  GLint cullMode = GL_BACK;
+  ostate->vtkglGetIntegerv(GL_CULL_FACE_MODE, &cullMode);
+  ostate->vtkglEnable(GL_DEPTH_TEST);
+  ostate->vtkglDepthFunc(GL_LEQUAL);
+  ostate->vtkglDepthMask(GL_FALSE);
+  ostate->vtkglEnable(GL_BLEND);
+  ostate->vtkglBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  ostate->vtkglEnable(GL_CULL_FACE);
+  vtkOpenGLState::ScopedglScissor scissor(ostate);
+  vtkOpenGLState::ScopedglEnableDisable scissorTest(ostate, GL_SCISSOR_TEST);
+  if (source->GetCutawayMode() == vtkBEFiberHullMapper::VIEW_CENTER &&
+    !source->BackFacesCanBeTranslucent()) // (no partly transparent intersection marking)
+  {
+    // Only the view-centre circle (its soft edge included) holds partly transparent
+    // fragments: scissor to its square (the shader's pixel arithmetic, tile-aware).
+    int* winSize = win->GetSize();
+    int scale[2];
+    win->GetTileScale(scale);
+    double tileVP[4];
+    win->GetTileViewport(tileVP);
+    const double full[2] = { static_cast<double>(winSize[0]) * scale[0],
+      static_cast<double>(winSize[1]) * scale[1] };
+    int tw, th, tx0, ty0;
+    ren->GetTiledSizeAndOrigin(&tw, &th, &tx0, &ty0);
+    int glvp[4];
+    ostate->vtkglGetIntegerv(GL_VIEWPORT, glvp);
+    const double* vp = ren->GetViewport();
+    const double shortSide = std::min((vp[2] - vp[0]) * full[0], (vp[3] - vp[1]) * full[1]);
+    const double r = source->GetCutawayRadius() * shortSide * (1.0 + source->GetCutawaySmoothness()) + 2.0;
+    int box[4];
+    for (int k = 0; k < 2; ++k)
+    {
+      const double offset = tileVP[k] * full[k] + (k == 0 ? tx0 : ty0) - glvp[k];
+      const double c = 0.5 * (vp[k] + vp[k + 2]) * full[k] - offset;
+      const int lo = std::max(glvp[k], static_cast<int>(std::floor(c - r)));
+      const int hi = std::min(glvp[k] + glvp[k + 2], static_cast<int>(std::ceil(c + r)));
+      box[k] = lo;
+      box[k + 2] = std::max(0, hi - lo);
+    }
+    ostate->vtkglEnable(GL_SCISSOR_TEST);
+    ostate->vtkglScissor(box[0], box[1], box[2], box[3]);
+  }
+  source->SetRenderLayer(vtkBEFiberHullMapper::TRANSLUCENT_ONLY);
+  // back to front: the inner wall (back faces) where it can be partly transparent, then
+  // the outer wall
+  if (source->BackFacesCanBeTranslucent())
+  {
+    ostate->vtkglCullFace(GL_FRONT);
+    source->Render(ren, actor);
+  }
+  ostate->vtkglCullFace(GL_BACK);
+  source->Render(ren, actor);
+  ostate->vtkglCullFace(static_cast<unsigned int>(cullMode));
+  source->SetRenderLayer(vtkBEFiberHullMapper::OPAQUE_ONLY);
+  if (texture)
+  {
+    texture->PostRender(ren);
+  }
+  if (timing)
+  {
+    glFinish();
+    std::fprintf(stderr, "[beSilhouette] blended pass (mode %d) %.3f ms\n", source->GetCutawayMode(),
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
 void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUsed(act))
 {
   if (ren->GetSelector() || this->Width <= 0.0 || !this->HullActor || !this->HullMapper ||
@@ -137,21 +341,8 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
   {
     depth->SetCompositeDataDisplayAttributes(source->GetCompositeDataDisplayAttributes());
   }
-  // Follow the hull actor's placement without touching the matrix when it did not change.
   vtkNew<vtkMatrix4x4> placement;
-  this->HullActor->GetMatrix(placement);
-  vtkMatrix4x4* current = this->DepthActor->GetUserMatrix();
-  bool same = current != nullptr;
-  for (int i = 0; same && i < 16; ++i)
-  {
-    same = current->GetElement(i / 4, i % 4) == placement->GetElement(i / 4, i % 4);
-  }
-  if (!same)
-  {
-    vtkNew<vtkMatrix4x4> copy;
-    copy->DeepCopy(placement);
-    this->DepthActor->SetUserMatrix(copy);
-  }
+  this->FollowPlacement(this->DepthActor, placement);
 
   vtkOpenGLRenderWindow* win = static_cast<vtkOpenGLRenderWindow*>(ren->GetRenderWindow());
   vtkOpenGLState* ostate = win->GetState();

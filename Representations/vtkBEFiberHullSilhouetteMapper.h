@@ -79,6 +79,30 @@ public:
   double GetDepthThreshold() const { return this->DepthThreshold; }
   ///@}
 
+  ///@{
+  /// How a partly transparent hull is drawn (ParaView's depth peeling is the general route):
+  /// - blended route: when the hull is the only thing in the renderer that needs
+  ///   transparency (no other translucent prop, no volume, no other Fiber Hull needing it),
+  ///   its own opacity and colors are opaque, it is not split across ranks, and this
+  ///   mapper's actor comes before the hull's in the renderer: the hull stays in the opaque
+  ///   pass with only its opaque fragments, and RenderBlended() blends the partly
+  ///   transparent ones over the finished opaque image, inner wall then outer wall;
+  /// - otherwise the hull actor goes to the translucent pass (depth peeling), every
+  ///   fragment drawn there.
+  /// PrepareFrame decides (called by vtkBEFiberHullOverlayActor in the opaque stage, before
+  /// the hull actor renders). AlwaysDepthPeel forces the second route; Distributed (the
+  /// hull is split across rendering ranks) too.
+  void PrepareFrame(vtkRenderer* ren, vtkActor* self);
+  bool RenderBlended(vtkRenderer* ren);
+  void SetAlwaysDepthPeel(bool on) { this->AlwaysDepthPeel = on; }
+  bool GetAlwaysDepthPeel() const { return this->AlwaysDepthPeel; }
+  void SetDistributed(bool on) { this->Distributed = on; }
+  /// 0: the hull is opaque, 1: the last frame blended it (blended route), 2: depth peeling.
+  int GetTranslucencyRoute() const { return this->Route; }
+  /// Whether the hull's settings ask for partial opacity (for other hulls' decisions).
+  bool HullNeedsTranslucency() const;
+  ///@}
+
   void Render(vtkRenderer* ren, vtkActor* act) override;
   double* GetBounds() override;
   using vtkMapper::GetBounds;
@@ -106,6 +130,11 @@ protected:
   vtkNew<vtkBEFiberHullMapper> DepthMapper;
   vtkNew<vtkBEFiberHullMapper> DepthLODMapper;
   vtkNew<vtkActor> DepthActor;
+  // draws the blended route's translucent fragments with the hull actor's look
+  vtkNew<vtkActor> BlendActor;
+
+  /// Gives actor the hull actor's placement (returned in placement).
+  void FollowPlacement(vtkActor* actor, vtkMatrix4x4* placement);
 
   vtkOpenGLFramebufferObject* Framebuffer = nullptr;
   vtkTextureObject* DepthTexture = nullptr; // the framebuffer's only attachment
@@ -114,6 +143,9 @@ protected:
   double Width = 1.5;
   double Color[3] = { 0.0, 0.0, 0.0 };
   double DepthThreshold = 0.02;
+  bool AlwaysDepthPeel = false;
+  bool Distributed = false;
+  int Route = 0;
 
 private:
   vtkBEFiberHullSilhouetteMapper(const vtkBEFiberHullSilhouetteMapper&) = delete;

@@ -369,6 +369,30 @@
         </Documentation>
       </IntVectorProperty>
 
+      <IntVectorProperty name="AlwaysDepthPeel" command="SetAlwaysDepthPeel"
+                         number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          Sends the hull's partial opacity (soft cutaway edges, ViewVector, CutawayOpacity,
+          intersection marking) always through ParaView's depth peeling. Off (default): when
+          this hull is the only partly transparent object in the view (nothing else
+          translucent, no volume, the hull not split across MPI ranks), its partly transparent
+          fragments are instead blended over the finished opaque image, inner wall before outer
+          wall, which is several times faster; overlapping partly transparent layers of the
+          outer wall itself (folds) are then blended in drawing order rather than by depth.
+        </Documentation>
+      </IntVectorProperty>
+
+      <IntVectorProperty name="TranslucencyRoute" command="GetTranslucencyRoute"
+                         information_only="1" number_of_elements="1" default_values="0"
+                         panel_visibility="never">
+        <SimpleIntInformationHelper />
+        <Documentation>
+          How the last frame drew the hull: 0 opaque, 1 blended after the opaque pass, 2
+          ParaView's depth peeling (for tests).
+        </Documentation>
+      </IntVectorProperty>
+
       <DoubleVectorProperty name="SilhouetteWidth" command="SetSilhouetteWidth"
                             number_of_elements="1" default_values="1.5">
         <DoubleRangeDomain name="range" min="0" max="10" />
@@ -477,6 +501,7 @@
             <Property name="CutawayMode" />
             <Property name="CutawayOpacity" />
             <Property name="DitheredTransparency" />
+            <Property name="AlwaysDepthPeel" panel_visibility="advanced" />
             <Property name="SilhouetteWidth" />
             <Property name="SilhouetteColor" />
             <Property name="SilhouetteDepthThreshold" panel_visibility="advanced" />
@@ -538,6 +563,7 @@
           </PropertyGroup>
           <Property name="ShaderBuilds" panel_visibility="never" />
           <Property name="BufferBuilds" panel_visibility="never" />
+          <Property name="TranslucencyRoute" panel_visibility="never" />
         </ExposedProperties>
       </SubProxy>
     </Extension>

@@ -23,6 +23,7 @@ uniform float bePlaneMaxWorld;  // cap of the outline band in world units
 uniform float beCutOpacity;
 uniform float beAlphaCut;       // drop fragments fainter than this (silhouette depth pass)
 uniform int beDither;           // screen-door instead of blended partial opacity
+uniform int beLayer;            // 0 every fragment, 1 only opaque ones, 2 only translucent ones
 const float beBayer[16] = float[16](0.0, 8.0, 2.0, 10.0, 12.0, 4.0, 14.0, 6.0,
                                     3.0, 11.0, 1.0, 9.0, 15.0, 7.0, 13.0, 5.0);
 uniform int beParallel;
@@ -95,17 +96,10 @@ uniform float beOverlapWidth;   // pixels
   {
     discard;
   }
-//BE::Light
-  // after VTK's lighting: the view-vector cutaway and the outline colors
-  if (beEdge == 1)
-  {
-    gl_FragData[0].rgb = bePlaneColor;
-  }
-  else if (beEdge == 2)
-  {
-    gl_FragData[0].rgb = beOverlapColor;
-  }
-  else
+//BE::Layer
+  // after VTK's normal, before its lighting: the view-vector cutaway (it needs the normal),
+  // then which fragments this draw keeps, so a dropped fragment costs no shading
+  if (beEdge == 0)
   {
     if (beMode == 3 && gl_FrontFacing)
     {
@@ -128,17 +122,41 @@ uniform float beOverlapWidth;   // pixels
         discard;
       }
     }
-    if (beDither != 0 && beAlphaCut <= 0.0)
+    // the blended route draws the opaque fragments in the opaque pass and the partly
+    // transparent ones after it (vtkBEFiberHullSilhouetteMapper::RenderBlended)
+    if (beLayer != 0 && (beDither == 0 || beAlphaCut > 0.0))
     {
-      // ordered dither: keep the fragment where its opacity beats the pixel's threshold
-      ivec2 q = ivec2(mod(gl_FragCoord.xy, 4.0));
-      if (beAlpha < (beBayer[q.y * 4 + q.x] + 0.5) / 16.0)
+      float beFinal = opacity * beAlpha;
+      if ((beLayer == 1 && beFinal < 1.0) || (beLayer == 2 && beFinal >= 1.0))
       {
         discard;
       }
     }
-    else
+  }
+  else if (beLayer == 2)
+  {
+    discard; // outlines are opaque
+  }
+//BE::Light
+  // after VTK's lighting: the outline colors and the cutaways' opacity
+  if (beEdge == 1)
+  {
+    gl_FragData[0].rgb = bePlaneColor;
+  }
+  else if (beEdge == 2)
+  {
+    gl_FragData[0].rgb = beOverlapColor;
+  }
+  else if (beDither != 0 && beAlphaCut <= 0.0)
+  {
+    // ordered dither: keep the fragment where its opacity beats the pixel's threshold
+    ivec2 q = ivec2(mod(gl_FragCoord.xy, 4.0));
+    if (beAlpha < (beBayer[q.y * 4 + q.x] + 0.5) / 16.0)
     {
-      gl_FragData[0].a *= beAlpha;
+      discard;
     }
+  }
+  else
+  {
+    gl_FragData[0].a *= beAlpha;
   }

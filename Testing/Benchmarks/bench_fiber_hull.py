@@ -7,9 +7,10 @@ frame, so each frame really renders (no cached image).
 Scene: the phantom (--fibers fibers), the hull of bundle 0 with its Overlap against bundle 1,
 both bundles as lines; window --size (default 1024 x 1024, the paper's resolution).
 Configurations: Surface; Fiber Hull without silhouettes; Fiber Hull with silhouettes (1.5 px)
-and each cutaway mode, the translucent ones also with DitheredTransparency; translucent
-Surface for scale (what depth peeling costs ParaView's own representation); the ratio to
-Surface is printed for each.
+and each cutaway mode (the partly transparent ones take the blended route: the hull is the
+only translucent object), the translucent ones also with DitheredTransparency and two with
+AlwaysDepthPeel (ParaView's depth peeling); translucent Surface for scale (what depth
+peeling costs ParaView's own representation); the ratio to Surface is printed for each.
 
     pvpython Testing/Benchmarks/bench_fiber_hull.py --plugin BUILD/lib/paraview-5.11/plugins/BundleExplorer/BundleExplorer.so
 """
@@ -64,6 +65,10 @@ configs = [
     ("Plane", dict(rep="Fiber Hull", SilhouetteWidth=1.5, CutawayMode="Plane", PlaneOrigin=center)),
     ("Plane + intersection marking", dict(rep="Fiber Hull", SilhouetteWidth=1.5, CutawayMode="Plane",
                                           PlaneOrigin=center, IntersectionMarking=1)),
+    ("ViewCenter, AlwaysDepthPeel", dict(rep="Fiber Hull", SilhouetteWidth=1.5, CutawayMode="ViewCenter",
+                                         AlwaysDepthPeel=1)),
+    ("ViewVector, AlwaysDepthPeel", dict(rep="Fiber Hull", SilhouetteWidth=1.5, CutawayMode="ViewVector",
+                                         AlwaysDepthPeel=1)),
     ("ViewCenter, dithered", dict(rep="Fiber Hull", SilhouetteWidth=1.5, CutawayMode="ViewCenter",
                                   DitheredTransparency=1)),
     ("ViewVector, dithered", dict(rep="Fiber Hull", SilhouetteWidth=1.5, CutawayMode="ViewVector",
@@ -79,8 +84,9 @@ def apply(cfg):
     hd.Opacity = cfg.get("Opacity", 1.0)
     if cfg["rep"] == "Fiber Hull":
         hd.DitheredTransparency = cfg.get("DitheredTransparency", 0)
+        hd.AlwaysDepthPeel = cfg.get("AlwaysDepthPeel", 0)
     for k, v in cfg.items():
-        if k not in ("rep", "Opacity", "DitheredTransparency"):
+        if k not in ("rep", "Opacity", "DitheredTransparency", "AlwaysDepthPeel"):
             setattr(hd, k, v)
     if "IntersectionMarking" not in cfg and cfg["rep"] == "Fiber Hull":
         hd.IntersectionMarking = 0

@@ -240,6 +240,58 @@ report("intersection", light_blue_px=blue.sum())
 betest.check(blue.sum() > 100, "no light-blue overlap outline")
 hd.IntersectionMarking = 0
 
+# --- 6b. blended route: the same image as depth peeling -----------------------------------
+# A hull that is the only partly transparent thing in the view is blended after the opaque
+# pass instead of going through depth peeling (AlwaysDepthPeel 0, the default); the images
+# must agree with the depth-peeled ones. With anything else translucent in the view, depth
+# peeling again (a translucent bundle here). With 2 ranks the hull always goes through depth
+# peeling (a split hull needs ordered compositing), so both images are the same there.
+local = mode in ("builtin", "pvbatch")  # where the route can be read (the rendering process)
+
+
+def route():
+    hd.UpdatePropertyInformation()
+    return hd.GetProperty("TranslucencyRoute").GetData()
+
+
+setups = [("viewcenter", dict(CutawayMode="ViewCenter", CutawayRadius=0.2, CutawaySmoothness=0.3)),
+          ("viewvector", dict(CutawayMode="ViewVector", FacingThreshold=0.5, CutawaySmoothness=0.2)),
+          ("marker_faint", dict(CutawayMode="Marker", MarkerPosition=top, MarkerRadius=8, CutawayOpacity=0.3)),
+          ("intersection", dict(CutawayMode="None", IntersectionMarking=1))]
+for name, props in setups:
+    for k, v in props.items():
+        setattr(hd, k, v)
+    imgs, routes = {}, {}
+    for peel in (0, 1):
+        hd.AlwaysDepthPeel = peel
+        _, imgs[peel] = shot("route_%s_%d" % (name, peel))
+        routes[peel] = route() if local else None
+    diff = np.abs(imgs[0] - imgs[1])
+    bad = float((diff.max(axis=2) > 40).mean())
+    report("blended vs depth peeling, " + name, mean_abs_diff=diff.mean(), px_over_40=bad)
+    if local:
+        betest.check(routes[0] == 1 and routes[1] == 2,
+                     "%s: routes %s (want 1 blended, 2 with AlwaysDepthPeel)" % (name, routes))
+    betest.check(diff.mean() < 1.0 and bad < 0.01,
+                 "%s: blended route differs from depth peeling: mean %.3f, %.4f of pixels over 40"
+                 % (name, diff.mean(), bad))
+    betest.check(imgs[0].std() > 3.0, "%s: blank image" % name)
+    hd.AlwaysDepthPeel = 0
+    hd.CutawayOpacity = 0.0
+    hd.IntersectionMarking = 0
+# something else translucent: depth peeling for the hull too
+hd.CutawayMode = "ViewVector"
+fd1 = GetDisplayProperties(b1, view)
+fd1.Opacity = 0.5
+_, img = shot("route_with_translucent_fibers")
+if local:
+    betest.check(route() == 2, "with translucent fibers in the view the hull must be depth-peeled (route %s)" % route())
+fd1.Opacity = 1.0
+_, img = shot("route_opaque_again")
+if local:
+    betest.check(route() == 1, "back to the blended route once nothing else is translucent (route %s)" % route())
+hd.CutawayMode = "None"
+
 # --- 9. depth against streamtubes: bundle 0 as Streamtubes shows only through the marker cut ---
 # (pixel checks only, no baseline: the Streamtubes representation has its own tests)
 fd0 = GetDisplayProperties(b0, view)

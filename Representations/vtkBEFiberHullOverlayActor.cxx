@@ -1,0 +1,31 @@
+#include "vtkBEFiberHullOverlayActor.h"
+
+#include "vtkBEFiberHullSilhouetteMapper.h"
+
+#include "vtkObjectFactory.h"
+#include "vtkRenderer.h"
+
+//------------------------------------------------------------------------------
+vtkStandardNewMacro(vtkBEFiberHullOverlayActor);
+
+//------------------------------------------------------------------------------
+int vtkBEFiberHullOverlayActor::RenderOpaqueGeometry(vtkViewport* vp)
+{
+  auto* ren = vtkRenderer::SafeDownCast(vp);
+  if (auto* m = vtkBEFiberHullSilhouetteMapper::SafeDownCast(this->Mapper))
+  {
+    if (ren)
+    {
+      m->PrepareFrame(ren, this);
+    }
+  }
+  return this->Superclass::RenderOpaqueGeometry(vp);
+}
+
+//------------------------------------------------------------------------------
+int vtkBEFiberHullOverlayActor::RenderVolumetricGeometry(vtkViewport* vp)
+{
+  auto* ren = vtkRenderer::SafeDownCast(vp);
+  auto* m = vtkBEFiberHullSilhouetteMapper::SafeDownCast(this->Mapper);
+  return ren && m && m->RenderBlended(ren) ? 1 : 0;
+}
