@@ -3,7 +3,10 @@
 #include "vtkBEFiberHullSilhouetteMapper.h"
 
 #include "vtkObjectFactory.h"
+#include "vtkPVLODActor.h"
 #include "vtkRenderer.h"
+
+#include <algorithm>
 
 //------------------------------------------------------------------------------
 vtkStandardNewMacro(vtkBEFiberHullOverlayActor);
@@ -28,4 +31,20 @@ int vtkBEFiberHullOverlayActor::RenderVolumetricGeometry(vtkViewport* vp)
   auto* ren = vtkRenderer::SafeDownCast(vp);
   auto* m = vtkBEFiberHullSilhouetteMapper::SafeDownCast(this->Mapper);
   return ren && m && m->RenderBlended(ren) ? 1 : 0;
+}
+
+//------------------------------------------------------------------------------
+double* vtkBEFiberHullOverlayActor::GetBounds()
+{
+  auto* m = vtkBEFiberHullSilhouetteMapper::SafeDownCast(this->Mapper);
+  if (m && m->GetHullActor())
+  {
+    const double* b = m->GetHullActor()->GetBounds();
+    if (b)
+    {
+      std::copy(b, b + 6, this->Bounds);
+      return this->Bounds;
+    }
+  }
+  return this->Superclass::GetBounds();
 }

@@ -22,6 +22,10 @@ public:
   vtkTypeMacro(vtkBEFiberHullOverlayActor, vtkOpenGLActor);
 
   int RenderOpaqueGeometry(vtkViewport* vp) override;
+  /// The hull actor's bounds (placement included), so that this actor is culled exactly
+  /// when the hull is.
+  double* GetBounds() override;
+  using vtkOpenGLActor::GetBounds;
   int RenderVolumetricGeometry(vtkViewport* vp) override;
 
 protected:

@@ -26,7 +26,6 @@
 #include "vtkRenderer.h"
 #include "vtkShaderProgram.h"
 #include "vtkSmartPointer.h"
-#include "vtkTexture.h"
 #include "vtkTextureObject.h"
 #include "vtk_glew.h"
 
@@ -131,6 +130,45 @@ void vtkBEFiberHullSilhouetteMapper::FollowPlacement(vtkActor* actor, vtkMatrix4
 }
 
 //------------------------------------------------------------------------------
+vtkBEFiberHullMapper* vtkBEFiberHullSilhouetteMapper::SelectHullMapper()
+{
+  // vtkPVLODActor::SelectMapper's rules: the one with input, else the LOD one when enabled
+  auto has = [](vtkMapper* m) { return m && m->GetInputDataObject(0, 0); };
+  if (!has(this->HullMapper))
+  {
+    return has(this->HullLODMapper) ? this->HullLODMapper : nullptr;
+  }
+  if (!has(this->HullLODMapper))
+  {
+    return this->HullMapper;
+  }
+  return this->HullActor->GetEnableLOD() ? this->HullLODMapper : this->HullMapper;
+}
+
+//------------------------------------------------------------------------------
+bool vtkBEFiberHullSilhouetteMapper::BlendableLook() const
+{
+  // What vtkActor::HasTranslucentPolygonalGeometry looks at, without ForceTranslucent, plus
+  // what the blended draw cannot reproduce: it must be an opaque surface with one look for
+  // both walls and no textures, whose face culling is only the property's.
+  vtkProperty* prop = this->HullActor->GetProperty();
+  if (prop->GetOpacity() < 1.0 || prop->GetRepresentation() != VTK_SURFACE ||
+    prop->GetNumberOfTextures() > 0 || this->HullActor->GetTexture() ||
+    this->HullActor->GetBackfaceProperty())
+  {
+    return false;
+  }
+  for (vtkBEFiberHullMapper* m : { this->HullMapper, this->HullLODMapper })
+  {
+    if (m && m->GetInputDataObject(0, 0) && m->HasTranslucentPolygonalGeometry())
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
 bool vtkBEFiberHullSilhouetteMapper::HullNeedsTranslucency() const
 {
   return this->HullActor && this->HullMapper && this->HullActor->GetVisibility() &&
@@ -145,11 +183,7 @@ void vtkBEFiberHullSilhouetteMapper::PrepareFrame(vtkRenderer* ren, vtkActor* se
     return; // a selection renders with whatever the last frame decided
   }
   const bool wants = this->HullNeedsTranslucency();
-  bool blended = wants && !this->AlwaysDepthPeel && !this->Distributed &&
-    this->HullActor->GetProperty()->GetOpacity() >= 1.0 &&
-    !this->HullMapper->HasTranslucentPolygonalGeometry() &&
-    !(this->HullLODMapper && this->HullActor->GetEnableLOD() &&
-      this->HullLODMapper->HasTranslucentPolygonalGeometry());
+  bool blended = wants && !this->AlwaysDepthPeel && !this->Distributed && this->BlendableLook();
   if (blended)
   {
     // Nothing else may need the translucent pass or blend after it, and the hull's actor
@@ -209,27 +243,35 @@ bool vtkBEFiberHullSilhouetteMapper::RenderBlended(vtkRenderer* ren)
   {
     return false;
   }
-  const bool lod = this->HullActor->GetEnableLOD() != 0 && this->HullLODMapper;
-  vtkBEFiberHullMapper* source = lod ? this->HullLODMapper : this->HullMapper;
-  if (!source->GetInputDataObject(0, 0))
+  vtkBEFiberHullMapper* source = this->SelectHullMapper();
+  if (!source)
   {
     return false;
   }
   // The hull actor's look on an OpenGL actor of our own (mappers need one; ParaView's LOD
   // actor draws through a private one too). Its property is not rendered: that would set
   // the face culling this pass chooses itself.
+  // Nothing translucent may have been drawn this frame: then depth peeling ran and may be
+  // calling this from inside its own passes.
+  {
+    vtkPropCollection* props = ren->GetViewProps();
+    vtkCollectionSimpleIterator it;
+    props->InitTraversal(it);
+    for (vtkProp* p = props->GetNextProp(it); p; p = props->GetNextProp(it))
+    {
+      if (p->GetVisibility() && p->HasTranslucentPolygonalGeometry())
+      {
+        return false;
+      }
+    }
+  }
   vtkActor* actor = this->BlendActor;
   actor->SetProperty(this->HullActor->GetProperty());
-  actor->SetBackfaceProperty(this->HullActor->GetBackfaceProperty());
   actor->SetShaderProperty(this->HullActor->GetShaderProperty());
-  actor->SetTexture(this->HullActor->GetTexture());
+  actor->SetPropertyKeys(this->HullActor->GetPropertyKeys());
   vtkNew<vtkMatrix4x4> placement;
   this->FollowPlacement(actor, placement);
-  vtkTexture* texture = this->HullActor->GetTexture();
-  if (texture)
-  {
-    texture->Render(ren);
-  }
+  vtkProperty* prop = this->HullActor->GetProperty();
   static const bool timing = std::getenv("BE_SILHOUETTE_TIMING") != nullptr;
   if (timing)
   {
@@ -290,19 +332,19 @@ bool vtkBEFiberHullSilhouetteMapper::RenderBlended(vtkRenderer* ren)
   source->SetRenderLayer(vtkBEFiberHullMapper::TRANSLUCENT_ONLY);
   // back to front: the inner wall (back faces) where it can be partly transparent, then
   // the outer wall
-  if (source->BackFacesCanBeTranslucent())
+  // (and neither wall the property culls)
+  if (source->BackFacesCanBeTranslucent() && !prop->GetBackfaceCulling())
   {
     ostate->vtkglCullFace(GL_FRONT);
     source->Render(ren, actor);
   }
-  ostate->vtkglCullFace(GL_BACK);
-  source->Render(ren, actor);
+  if (!prop->GetFrontfaceCulling())
+  {
+    ostate->vtkglCullFace(GL_BACK);
+    source->Render(ren, actor);
+  }
   ostate->vtkglCullFace(static_cast<unsigned int>(cullMode));
   source->SetRenderLayer(vtkBEFiberHullMapper::OPAQUE_ONLY);
-  if (texture)
-  {
-    texture->PostRender(ren);
-  }
   if (timing)
   {
     glFinish();
@@ -320,8 +362,12 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
   {
     return;
   }
-  const bool lod = this->HullActor->GetEnableLOD() != 0 && this->HullLODMapper;
-  vtkBEFiberHullMapper* source = lod ? this->HullLODMapper : this->HullMapper;
+  vtkBEFiberHullMapper* source = this->SelectHullMapper();
+  if (!source)
+  {
+    return;
+  }
+  const bool lod = source == this->HullLODMapper;
   vtkBEFiberHullMapper* depth = lod ? this->DepthLODMapper.Get() : this->DepthMapper.Get();
   vtkDataObject* data = lod ? this->WholeHullLOD : this->WholeHull;
   if (!data)
@@ -517,8 +563,10 @@ void vtkBEFiberHullSilhouetteMapper::ScreenRectangle(vtkRenderer* ren, vtkDataOb
       behind = true;
       return;
     }
-    const double cx = (m[0][0] * x + m[0][1] * y + m[0][2] * z + m[0][3]) / cw;
-    const double cy = (m[1][0] * x + m[1][1] * y + m[1][2] * z + m[1][3]) / cw;
+    // (clamped: a point just in front of the eye projects far outside, and the pixel
+    // arithmetic below must not overflow)
+    const double cx = std::max(-2.0, std::min(2.0, (m[0][0] * x + m[0][1] * y + m[0][2] * z + m[0][3]) / cw));
+    const double cy = std::max(-2.0, std::min(2.0, (m[1][0] * x + m[1][1] * y + m[1][2] * z + m[1][3]) / cw));
     lo[0] = std::min(lo[0], cx);
     hi[0] = std::max(hi[0], cx);
     lo[1] = std::min(lo[1], cy);

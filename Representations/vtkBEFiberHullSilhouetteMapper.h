@@ -101,6 +101,8 @@ public:
   int GetTranslucencyRoute() const { return this->Route; }
   /// Whether the hull's settings ask for partial opacity (for other hulls' decisions).
   bool HullNeedsTranslucency() const;
+  /// The hull actor followed (its bounds are the overlay actor's).
+  vtkPVLODActor* GetHullActor() const { return this->HullActor; }
   ///@}
 
   void Render(vtkRenderer* ren, vtkActor* act) override;
@@ -135,6 +137,13 @@ protected:
 
   /// Gives actor the hull actor's placement (returned in placement).
   void FollowPlacement(vtkActor* actor, vtkMatrix4x4* placement);
+
+  /// The hull mapper the hull actor draws with now (vtkPVLODActor's choice), or null.
+  vtkBEFiberHullMapper* SelectHullMapper();
+
+  /// Whether the hull's look allows the blended route: opaque property and colors, surface
+  /// representation, no textures, no separate back-face property.
+  bool BlendableLook() const;
 
   vtkOpenGLFramebufferObject* Framebuffer = nullptr;
   vtkTextureObject* DepthTexture = nullptr; // the framebuffer's only attachment

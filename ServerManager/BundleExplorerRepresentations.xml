@@ -376,10 +376,11 @@
           Sends the hull's partial opacity (soft cutaway edges, ViewVector, CutawayOpacity,
           intersection marking) always through ParaView's depth peeling. Off (default): when
           this hull is the only partly transparent object in the view (nothing else
-          translucent, no volume, the hull not split across MPI ranks), its partly transparent
-          fragments are instead blended over the finished opaque image, inner wall before outer
-          wall, which is several times faster; overlapping partly transparent layers of the
-          outer wall itself (folds) are then blended in drawing order rather than by depth.
+          translucent, no volume, the hull's own Opacity 1 and no texture, not split across MPI
+          ranks), its partly transparent fragments are instead blended over the finished opaque
+          image, inner wall before outer wall, which is several times faster; partly
+          transparent layers that overlap on screen (folds) are then blended in drawing order
+          rather than by depth, exact only for the convex parts of the hull.
         </Documentation>
       </IntVectorProperty>
 

@@ -290,6 +290,33 @@ fd1.Opacity = 1.0
 _, img = shot("route_opaque_again")
 if local:
     betest.check(route() == 1, "back to the blended route once nothing else is translucent (route %s)" % route())
+# the hull's own Opacity below 1: depth peeling
+hd.Opacity = 0.7
+shot("route_hull_opacity")
+if local:
+    betest.check(route() == 2, "a hull with Opacity 0.7 must be depth-peeled (route %s)" % route())
+hd.Opacity = 1.0
+# a moved hull (Position), the camera moved with it: its untransformed box is off screen, the
+# blended route must still run (the overlay actor is culled with the hull's placed bounds)
+cam0 = (list(view.CameraPosition), list(view.CameraFocalPoint))
+shift = [400.0, 0.0, 0.0]
+hd.Position = shift
+view.CameraPosition = [a + b for a, b in zip(cam0[0], shift)]
+view.CameraFocalPoint = [a + b for a, b in zip(cam0[1], shift)]
+moved = {}
+for peel in (0, 1):
+    hd.AlwaysDepthPeel = peel
+    _, moved[peel] = shot("route_moved_%d" % peel)
+    if local and peel == 0:
+        betest.check(route() == 1, "moved hull: route %s, want 1" % route())
+hd.AlwaysDepthPeel = 0
+diff = np.abs(moved[0] - moved[1])
+report("moved hull, blended vs depth peeling", mean_abs_diff=diff.mean(), hull=hullish(moved[0]).mean())
+betest.check(diff.mean() < 1.0 and hullish(moved[0]).mean() > 0.05,
+             "moved hull: blended differs from depth peeling (mean %.3f) or no hull (%.3f)"
+             % (diff.mean(), hullish(moved[0]).mean()))
+hd.Position = [0.0, 0.0, 0.0]
+view.CameraPosition, view.CameraFocalPoint = cam0
 hd.CutawayMode = "None"
 
 # --- 9. depth against streamtubes: bundle 0 as Streamtubes shows only through the marker cut ---
