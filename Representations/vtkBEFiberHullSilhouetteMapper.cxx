@@ -1,10 +1,13 @@
 #include "vtkBEFiberHullSilhouetteMapper.h"
 
 #include "vtkBEFiberHullMapper.h"
+#include "vtkBEFiberHullOverlayActor.h"
 
 #include "vtkActor.h"
 #include "vtkCamera.h"
 #include "vtkCompositeDataDisplayAttributes.h"
+#include "vtkCompositeDataIterator.h"
+#include "vtkCompositeDataSet.h"
 #include "vtkMatrix4x4.h"
 #include "vtkObjectFactory.h"
 #include "vtkMatrix3x3.h"
@@ -15,10 +18,14 @@
 #include "vtkOpenGLRenderer.h"
 #include "vtkOpenGLShaderCache.h"
 #include "vtkOpenGLState.h"
+#include "vtkPointSet.h"
+#include "vtkPoints.h"
 #include "vtkPVLODActor.h"
+#include "vtkPropCollection.h"
 #include "vtkProperty.h"
 #include "vtkRenderer.h"
 #include "vtkShaderProgram.h"
+#include "vtkSmartPointer.h"
 #include "vtkTextureObject.h"
 #include "vtk_glew.h"
 
@@ -27,6 +34,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <vector>
 
 #include "vtkBEFiberHullSilhouetteFS.h"
 
@@ -103,6 +111,250 @@ void vtkBEFiberHullSilhouetteMapper::ReleaseGraphicsResources(vtkWindow* win)
 }
 
 //------------------------------------------------------------------------------
+void vtkBEFiberHullSilhouetteMapper::FollowPlacement(vtkActor* actor, vtkMatrix4x4* placement)
+{
+  // the hull actor's placement, without touching the matrix when it did not change
+  this->HullActor->GetMatrix(placement);
+  vtkMatrix4x4* current = actor->GetUserMatrix();
+  bool same = current != nullptr;
+  for (int i = 0; same && i < 16; ++i)
+  {
+    same = current->GetElement(i / 4, i % 4) == placement->GetElement(i / 4, i % 4);
+  }
+  if (!same)
+  {
+    vtkNew<vtkMatrix4x4> copy;
+    copy->DeepCopy(placement);
+    actor->SetUserMatrix(copy);
+  }
+}
+
+//------------------------------------------------------------------------------
+vtkBEFiberHullMapper* vtkBEFiberHullSilhouetteMapper::SelectHullMapper()
+{
+  // vtkPVLODActor::SelectMapper's rules: the one with input, else the LOD one when enabled
+  auto has = [](vtkMapper* m) { return m && m->GetInputDataObject(0, 0); };
+  if (!has(this->HullMapper))
+  {
+    return has(this->HullLODMapper) ? this->HullLODMapper : nullptr;
+  }
+  if (!has(this->HullLODMapper))
+  {
+    return this->HullMapper;
+  }
+  return this->HullActor->GetEnableLOD() ? this->HullLODMapper : this->HullMapper;
+}
+
+//------------------------------------------------------------------------------
+bool vtkBEFiberHullSilhouetteMapper::BlendableLook() const
+{
+  // What vtkActor::HasTranslucentPolygonalGeometry looks at, without ForceTranslucent, plus
+  // what the blended draw cannot reproduce: it must be an opaque surface with one look for
+  // both walls and no textures, whose face culling is only the property's.
+  vtkProperty* prop = this->HullActor->GetProperty();
+  if (prop->GetOpacity() < 1.0 || prop->GetRepresentation() != VTK_SURFACE ||
+    prop->GetNumberOfTextures() > 0 || this->HullActor->GetTexture() ||
+    this->HullActor->GetBackfaceProperty())
+  {
+    return false;
+  }
+  for (vtkBEFiberHullMapper* m : { this->HullMapper, this->HullLODMapper })
+  {
+    if (m && m->GetInputDataObject(0, 0) && m->HasTranslucentPolygonalGeometry())
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
+bool vtkBEFiberHullSilhouetteMapper::HullNeedsTranslucency() const
+{
+  return this->HullActor && this->HullMapper && this->HullActor->GetVisibility() &&
+    this->HullMapper->NeedsTranslucency();
+}
+
+//------------------------------------------------------------------------------
+void vtkBEFiberHullSilhouetteMapper::PrepareFrame(vtkRenderer* ren, vtkActor* self)
+{
+  if (ren->GetSelector() || !this->HullActor || !this->HullMapper)
+  {
+    return; // a selection renders with whatever the last frame decided
+  }
+  const bool wants = this->HullNeedsTranslucency();
+  bool blended = wants && !this->AlwaysDepthPeel && !this->Distributed && this->BlendableLook();
+  if (blended)
+  {
+    // Nothing else may need the translucent pass or blend after it, and the hull's actor
+    // must render after this one (so the route is set before it draws).
+    int index = 0;
+    int selfIndex = -1;
+    int hullIndex = -1;
+    vtkPropCollection* props = ren->GetViewProps();
+    vtkCollectionSimpleIterator it;
+    props->InitTraversal(it);
+    for (vtkProp* p = props->GetNextProp(it); p && blended; p = props->GetNextProp(it), ++index)
+    {
+      if (p == self)
+      {
+        selfIndex = index;
+      }
+      else if (p == this->HullActor)
+      {
+        hullIndex = index;
+      }
+      else if (!p->GetVisibility())
+      {
+        continue;
+      }
+      else if (auto* other = vtkBEFiberHullOverlayActor::SafeDownCast(p))
+      {
+        auto* m = vtkBEFiberHullSilhouetteMapper::SafeDownCast(other->GetMapper());
+        blended = !(m && m->HullNeedsTranslucency());
+      }
+      else if (p->IsA("vtkVolume") || p->HasTranslucentPolygonalGeometry())
+      {
+        blended = false;
+      }
+    }
+    blended = blended && selfIndex >= 0 && hullIndex > selfIndex;
+  }
+  this->Route = !wants ? 0 : (blended ? 1 : 2);
+  const bool force = wants && !blended;
+  if ((this->HullActor->GetForceTranslucent() != 0) != force)
+  {
+    this->HullActor->SetForceTranslucent(force);
+  }
+  const int layer =
+    blended ? vtkBEFiberHullMapper::OPAQUE_ONLY : vtkBEFiberHullMapper::ALL_FRAGMENTS;
+  this->HullMapper->SetRenderLayer(layer);
+  if (this->HullLODMapper)
+  {
+    this->HullLODMapper->SetRenderLayer(layer);
+  }
+}
+
+//------------------------------------------------------------------------------
+bool vtkBEFiberHullSilhouetteMapper::RenderBlended(vtkRenderer* ren)
+{
+  if (this->Route != 1 || ren->GetSelector() || !this->HullActor || !this->HullMapper ||
+    !this->HullActor->GetVisibility())
+  {
+    return false;
+  }
+  vtkBEFiberHullMapper* source = this->SelectHullMapper();
+  if (!source)
+  {
+    return false;
+  }
+  // The hull actor's look on an OpenGL actor of our own (mappers need one; ParaView's LOD
+  // actor draws through a private one too). Its property is not rendered: that would set
+  // the face culling this pass chooses itself.
+  // Nothing translucent may have been drawn this frame: then depth peeling ran and may be
+  // calling this from inside its own passes.
+  {
+    vtkPropCollection* props = ren->GetViewProps();
+    vtkCollectionSimpleIterator it;
+    props->InitTraversal(it);
+    for (vtkProp* p = props->GetNextProp(it); p; p = props->GetNextProp(it))
+    {
+      if (p->GetVisibility() && p->HasTranslucentPolygonalGeometry())
+      {
+        return false;
+      }
+    }
+  }
+  vtkActor* actor = this->BlendActor;
+  actor->SetProperty(this->HullActor->GetProperty());
+  actor->SetShaderProperty(this->HullActor->GetShaderProperty());
+  actor->SetPropertyKeys(this->HullActor->GetPropertyKeys());
+  vtkNew<vtkMatrix4x4> placement;
+  this->FollowPlacement(actor, placement);
+  vtkProperty* prop = this->HullActor->GetProperty();
+  static const bool timing = std::getenv("BE_SILHOUETTE_TIMING") != nullptr;
+  if (timing)
+  {
+    glFinish();
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+
+  vtkOpenGLRenderWindow* win = static_cast<vtkOpenGLRenderWindow*>(ren->GetRenderWindow());
+  vtkOpenGLState* ostate = win->GetState();
+  vtkOpenGLState::ScopedglDepthMask depthMask(ostate);
+  vtkOpenGLState::ScopedglDepthFunc depthFunc(ostate);
+  vtkOpenGLState::ScopedglBlendFuncSeparate blendFunc(ostate);
+  vtkOpenGLState::ScopedglEnableDisable depthTest(ostate, GL_DEPTH_TEST);
+  vtkOpenGLState::ScopedglEnableDisable blend(ostate, GL_BLEND);
+  vtkOpenGLState::ScopedglEnableDisable cull(ostate, GL_CULL_FACE);
+  GLint cullMode = GL_BACK;
+  ostate->vtkglGetIntegerv(GL_CULL_FACE_MODE, &cullMode);
+  ostate->vtkglEnable(GL_DEPTH_TEST);
+  ostate->vtkglDepthFunc(GL_LEQUAL);
+  ostate->vtkglDepthMask(GL_FALSE);
+  ostate->vtkglEnable(GL_BLEND);
+  ostate->vtkglBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  ostate->vtkglEnable(GL_CULL_FACE);
+  vtkOpenGLState::ScopedglScissor scissor(ostate);
+  vtkOpenGLState::ScopedglEnableDisable scissorTest(ostate, GL_SCISSOR_TEST);
+  if (source->GetCutawayMode() == vtkBEFiberHullMapper::VIEW_CENTER &&
+    !source->BackFacesCanBeTranslucent()) // (no partly transparent intersection marking)
+  {
+    // Only the view-centre circle (its soft edge included) holds partly transparent
+    // fragments: scissor to its square (the shader's pixel arithmetic, tile-aware).
+    int* winSize = win->GetSize();
+    int scale[2];
+    win->GetTileScale(scale);
+    double tileVP[4];
+    win->GetTileViewport(tileVP);
+    const double full[2] = { static_cast<double>(winSize[0]) * scale[0],
+      static_cast<double>(winSize[1]) * scale[1] };
+    int tw, th, tx0, ty0;
+    ren->GetTiledSizeAndOrigin(&tw, &th, &tx0, &ty0);
+    int glvp[4];
+    ostate->vtkglGetIntegerv(GL_VIEWPORT, glvp);
+    const double* vp = ren->GetViewport();
+    const double shortSide = std::min((vp[2] - vp[0]) * full[0], (vp[3] - vp[1]) * full[1]);
+    const double r = source->GetCutawayRadius() * shortSide * (1.0 + source->GetCutawaySmoothness()) + 2.0;
+    int box[4];
+    for (int k = 0; k < 2; ++k)
+    {
+      const double offset = tileVP[k] * full[k] + (k == 0 ? tx0 : ty0) - glvp[k];
+      const double c = 0.5 * (vp[k] + vp[k + 2]) * full[k] - offset;
+      const int lo = std::max(glvp[k], static_cast<int>(std::floor(c - r)));
+      const int hi = std::min(glvp[k] + glvp[k + 2], static_cast<int>(std::ceil(c + r)));
+      box[k] = lo;
+      box[k + 2] = std::max(0, hi - lo);
+    }
+    ostate->vtkglEnable(GL_SCISSOR_TEST);
+    ostate->vtkglScissor(box[0], box[1], box[2], box[3]);
+  }
+  source->SetRenderLayer(vtkBEFiberHullMapper::TRANSLUCENT_ONLY);
+  // back to front: the inner wall (back faces) where it can be partly transparent, then
+  // the outer wall
+  // (and neither wall the property culls)
+  if (source->BackFacesCanBeTranslucent() && !prop->GetBackfaceCulling())
+  {
+    ostate->vtkglCullFace(GL_FRONT);
+    source->Render(ren, actor);
+  }
+  if (!prop->GetFrontfaceCulling())
+  {
+    ostate->vtkglCullFace(GL_BACK);
+    source->Render(ren, actor);
+  }
+  ostate->vtkglCullFace(static_cast<unsigned int>(cullMode));
+  source->SetRenderLayer(vtkBEFiberHullMapper::OPAQUE_ONLY);
+  if (timing)
+  {
+    glFinish();
+    std::fprintf(stderr, "[beSilhouette] blended pass (mode %d) %.3f ms\n", source->GetCutawayMode(),
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
 void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUsed(act))
 {
   if (ren->GetSelector() || this->Width <= 0.0 || !this->HullActor || !this->HullMapper ||
@@ -110,8 +362,12 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
   {
     return;
   }
-  const bool lod = this->HullActor->GetEnableLOD() != 0 && this->HullLODMapper;
-  vtkBEFiberHullMapper* source = lod ? this->HullLODMapper : this->HullMapper;
+  vtkBEFiberHullMapper* source = this->SelectHullMapper();
+  if (!source)
+  {
+    return;
+  }
+  const bool lod = source == this->HullLODMapper;
   vtkBEFiberHullMapper* depth = lod ? this->DepthLODMapper.Get() : this->DepthMapper.Get();
   vtkDataObject* data = lod ? this->WholeHullLOD : this->WholeHull;
   if (!data)
@@ -131,21 +387,8 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
   {
     depth->SetCompositeDataDisplayAttributes(source->GetCompositeDataDisplayAttributes());
   }
-  // Follow the hull actor's placement without touching the matrix when it did not change.
   vtkNew<vtkMatrix4x4> placement;
-  this->HullActor->GetMatrix(placement);
-  vtkMatrix4x4* current = this->DepthActor->GetUserMatrix();
-  bool same = current != nullptr;
-  for (int i = 0; same && i < 16; ++i)
-  {
-    same = current->GetElement(i / 4, i % 4) == placement->GetElement(i / 4, i % 4);
-  }
-  if (!same)
-  {
-    vtkNew<vtkMatrix4x4> copy;
-    copy->DeepCopy(placement);
-    this->DepthActor->SetUserMatrix(copy);
-  }
+  this->FollowPlacement(this->DepthActor, placement);
 
   vtkOpenGLRenderWindow* win = static_cast<vtkOpenGLRenderWindow*>(ren->GetRenderWindow());
   vtkOpenGLState* ostate = win->GetState();
@@ -190,6 +433,17 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
   };
   const auto t0 = mark(timing);
 
+  // Only the hull's screen rectangle (plus the line width) can hold a silhouette: the edge
+  // pass covers that, and reads the depth texture up to the line width (plus a pixel) beyond
+  // it, so the depth pass clears and draws that much more (in texture pixels).
+  int rect[4] = { x0, y0, w, h };
+  this->ScreenRectangle(ren, data, depth, placement, this->Width + 2.0, rect);
+  const int grow = static_cast<int>(std::ceil(this->Width)) + 1;
+  const int dx0 = std::max(0, rect[0] - x0 - grow);
+  const int dy0 = std::max(0, rect[1] - y0 - grow);
+  const int dx1 = std::min(w, rect[0] - x0 + rect[2] + grow);
+  const int dy1 = std::min(h, rect[1] - y0 + rect[3] + grow);
+
   // 1. the hull's depth, cutaways applied, into a depth-only framebuffer: with no color
   // buffer bound and color writes off, the rasterizer needs none of the shading (on llvmpipe
   // the shader variant drops it), only the cutaways' discards
@@ -205,8 +459,10 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
     vtkOpenGLState::ScopedglDepthFunc depthFunc(ostate);
     vtkOpenGLState::ScopedglEnableDisable depthTest(ostate, GL_DEPTH_TEST);
     vtkOpenGLState::ScopedglEnableDisable blend(ostate, GL_BLEND);
+    vtkOpenGLState::ScopedglEnableDisable scissorTest(ostate, GL_SCISSOR_TEST);
     ostate->vtkglViewport(0, 0, w, h);
-    ostate->vtkglScissor(0, 0, w, h);
+    ostate->vtkglEnable(GL_SCISSOR_TEST);
+    ostate->vtkglScissor(dx0, dy0, std::max(0, dx1 - dx0), std::max(0, dy1 - dy0));
     ostate->vtkglDepthMask(GL_TRUE);
     ostate->vtkglColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
     ostate->vtkglEnable(GL_DEPTH_TEST);
@@ -237,8 +493,6 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
   }
   this->DepthTexture->Activate();
   prog->SetUniformi("beDepth", this->DepthTexture->GetTextureUnit());
-  float texel[2] = { 1.0f / w, 1.0f / h };
-  prog->SetUniform2f("beTexel", texel);
   prog->SetUniformf("beWidth", static_cast<float>(this->Width));
   float color[3] = { static_cast<float>(this->Color[0]), static_cast<float>(this->Color[1]),
     static_cast<float>(this->Color[2]) };
@@ -257,9 +511,6 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
     vtkOpenGLState::ScopedglEnableDisable blend(ostate, GL_BLEND);
     vtkOpenGLState::ScopedglScissor scissor(ostate);
     vtkOpenGLState::ScopedglEnableDisable scissorTest(ostate, GL_SCISSOR_TEST);
-    // Only the hull's screen rectangle (plus the line width) can hold a silhouette.
-    int rect[4] = { x0, y0, w, h };
-    this->ScreenRectangle(ren, depth, placement, rect);
     ostate->vtkglEnable(GL_SCISSOR_TEST);
     ostate->vtkglScissor(rect[0], rect[1], rect[2], rect[3]);
     ostate->vtkglEnable(GL_DEPTH_TEST);
@@ -279,54 +530,114 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
 }
 
 //------------------------------------------------------------------------------
-void vtkBEFiberHullSilhouetteMapper::ScreenRectangle(
-  vtkRenderer* ren, vtkMapper* hull, vtkMatrix4x4* placement, int rect[4])
+void vtkBEFiberHullSilhouetteMapper::ScreenRectangle(vtkRenderer* ren, vtkDataObject* data,
+  vtkMapper* hull, vtkMatrix4x4* placement, double pad, int rect[4])
 {
-  double b[6];
-  hull->GetBounds(b);
-  if (!(b[1] >= b[0]))
-  {
-    return;
-  }
   vtkMatrix4x4* wcvc;
   vtkMatrix3x3* norms;
   vtkMatrix4x4* vcdc;
   vtkMatrix4x4* wcdc;
   static_cast<vtkOpenGLCamera*>(ren->GetActiveCamera())->GetKeyMatrices(ren, wcvc, norms, vcdc, wcdc);
+  // clip = M * (x, y, z, 1) for data points: VTK's key matrices are transposed (display =
+  // point * WCDC), the actor's placement is not
+  double m[4][4];
+  for (int r = 0; r < 4; ++r)
+  {
+    for (int c = 0; c < 4; ++c)
+    {
+      double v = 0.0;
+      for (int k = 0; k < 4; ++k)
+      {
+        v += wcdc->GetElement(k, r) * placement->GetElement(k, c);
+      }
+      m[r][c] = v;
+    }
+  }
+  double lo[2] = { 1e300, 1e300 };
+  double hi[2] = { -1e300, -1e300 };
+  bool behind = false;
+  auto add = [&](double x, double y, double z) {
+    const double cw = m[3][0] * x + m[3][1] * y + m[3][2] * z + m[3][3];
+    if (cw <= 1e-9)
+    {
+      behind = true;
+      return;
+    }
+    // (clamped: a point just in front of the eye projects far outside, and the pixel
+    // arithmetic below must not overflow)
+    const double cx = std::max(-2.0, std::min(2.0, (m[0][0] * x + m[0][1] * y + m[0][2] * z + m[0][3]) / cw));
+    const double cy = std::max(-2.0, std::min(2.0, (m[1][0] * x + m[1][1] * y + m[1][2] * z + m[1][3]) / cw));
+    lo[0] = std::min(lo[0], cx);
+    hi[0] = std::max(hi[0], cx);
+    lo[1] = std::min(lo[1], cy);
+    hi[1] = std::max(hi[1], cy);
+  };
+
+  // The projected points bound every triangle's pixels (all in front of the eye); that is
+  // tighter than the projected bounding box, whose corners lie off the surface. Above this
+  // many points (a few ms per frame) the box's eight corners serve instead.
+  constexpr vtkIdType maxPoints = 500000;
+  std::vector<vtkPointSet*> sets;
+  vtkIdType total = 0;
+  if (auto* pset = vtkPointSet::SafeDownCast(data))
+  {
+    sets.push_back(pset);
+  }
+  else if (auto* cds = vtkCompositeDataSet::SafeDownCast(data))
+  {
+    vtkSmartPointer<vtkCompositeDataIterator> it;
+    it.TakeReference(cds->NewIterator());
+    for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+    {
+      if (auto* ps = vtkPointSet::SafeDownCast(it->GetCurrentDataObject()))
+      {
+        sets.push_back(ps);
+      }
+    }
+  }
+  for (vtkPointSet* ps : sets)
+  {
+    total += ps->GetNumberOfPoints();
+  }
+  if (!sets.empty() && total <= maxPoints)
+  {
+    for (vtkPointSet* ps : sets)
+    {
+      vtkPoints* pts = ps->GetPoints();
+      const vtkIdType n = pts ? pts->GetNumberOfPoints() : 0;
+      for (vtkIdType i = 0; i < n && !behind; ++i)
+      {
+        double p[3];
+        pts->GetPoint(i, p);
+        add(p[0], p[1], p[2]);
+      }
+    }
+  }
+  else
+  {
+    double b[6];
+    hull->GetBounds(b);
+    if (!(b[1] >= b[0]))
+    {
+      return;
+    }
+    for (int c = 0; c < 8 && !behind; ++c)
+    {
+      add(b[c & 1], b[2 + ((c >> 1) & 1)], b[4 + ((c >> 2) & 1)]);
+    }
+  }
+  if (behind || !(hi[0] >= lo[0]))
+  {
+    return; // a point behind the eye (or nothing to draw): keep the whole viewport
+  }
   const int x0 = rect[0];
   const int y0 = rect[1];
   const int w = rect[2];
   const int h = rect[3];
-  double lo[2] = { 1e300, 1e300 };
-  double hi[2] = { -1e300, -1e300 };
-  for (int c = 0; c < 8; ++c)
-  {
-    double p[4] = { b[c & 1], b[2 + ((c >> 1) & 1)], b[4 + ((c >> 2) & 1)], 1.0 };
-    double q[4];
-    placement->MultiplyPoint(p, q);
-    // VTK's key matrices are transposed: display = point * WCDC
-    double d[4];
-    for (int j = 0; j < 4; ++j)
-    {
-      d[j] = q[0] * wcdc->GetElement(0, j) + q[1] * wcdc->GetElement(1, j) +
-        q[2] * wcdc->GetElement(2, j) + q[3] * wcdc->GetElement(3, j);
-    }
-    if (d[3] <= 1e-9)
-    {
-      return; // a corner behind the eye: keep the whole viewport
-    }
-    for (int k = 0; k < 2; ++k)
-    {
-      const double px = (k == 0 ? x0 : y0) + 0.5 * (d[k] / d[3] + 1.0) * (k == 0 ? w : h);
-      lo[k] = std::min(lo[k], px);
-      hi[k] = std::max(hi[k], px);
-    }
-  }
-  const double pad = this->Width + 2.0;
-  const int rx0 = std::max(x0, static_cast<int>(std::floor(lo[0] - pad)));
-  const int ry0 = std::max(y0, static_cast<int>(std::floor(lo[1] - pad)));
-  const int rx1 = std::min(x0 + w, static_cast<int>(std::ceil(hi[0] + pad)));
-  const int ry1 = std::min(y0 + h, static_cast<int>(std::ceil(hi[1] + pad)));
+  const int rx0 = std::max(x0, static_cast<int>(std::floor(x0 + 0.5 * (lo[0] + 1.0) * w - pad)));
+  const int ry0 = std::max(y0, static_cast<int>(std::floor(y0 + 0.5 * (lo[1] + 1.0) * h - pad)));
+  const int rx1 = std::min(x0 + w, static_cast<int>(std::ceil(x0 + 0.5 * (hi[0] + 1.0) * w + pad)));
+  const int ry1 = std::min(y0 + h, static_cast<int>(std::ceil(y0 + 0.5 * (hi[1] + 1.0) * h + pad)));
   rect[0] = rx0;
   rect[1] = ry0;
   rect[2] = std::max(0, rx1 - rx0);

@@ -7,10 +7,13 @@
  *  1. draws the hull (the data and cutaway settings of the hull's own vtkBEFiberHullMapper,
  *     full resolution or LOD as the hull actor uses) into a depth texture of the viewport's
  *     size, cutaways applied, so the rims of cuts have edges too;
- *  2. draws one viewport-sized pass (Shaders/vtkBEFiberHullSilhouetteFS.glsl) that marks
- *     pixels where the linearised depth jumps (against the background or by more than
+ *  2. draws one pass over the hull's screen rectangle (the bounds of its projected points,
+ *     grown by the line width; Shaders/vtkBEFiberHullSilhouetteFS.glsl) that marks pixels
+ *     where the linearised depth jumps (against the background or by more than
  *     DepthThreshold relative to a neighbour up to Width pixels away) in Color, writing the
  *     nearer depth, so fibers in front of the hull hide the line and fibers behind do not.
+ * Both passes are scissored to that rectangle (the depth pass a line width more, for the
+ * edge pass's neighbours).
  * Nothing is drawn during hardware selection or with Width 0. Width, Color and DepthThreshold
  * are uniforms.
  */
@@ -76,6 +79,32 @@ public:
   double GetDepthThreshold() const { return this->DepthThreshold; }
   ///@}
 
+  ///@{
+  /// How a partly transparent hull is drawn (ParaView's depth peeling is the general route):
+  /// - blended route: when the hull is the only thing in the renderer that needs
+  ///   transparency (no other translucent prop, no volume, no other Fiber Hull needing it),
+  ///   its own opacity and colors are opaque, it is not split across ranks, and this
+  ///   mapper's actor comes before the hull's in the renderer: the hull stays in the opaque
+  ///   pass with only its opaque fragments, and RenderBlended() blends the partly
+  ///   transparent ones over the finished opaque image, inner wall then outer wall;
+  /// - otherwise the hull actor goes to the translucent pass (depth peeling), every
+  ///   fragment drawn there.
+  /// PrepareFrame decides (called by vtkBEFiberHullOverlayActor in the opaque stage, before
+  /// the hull actor renders). AlwaysDepthPeel forces the second route; Distributed (the
+  /// hull is split across rendering ranks) too.
+  void PrepareFrame(vtkRenderer* ren, vtkActor* self);
+  bool RenderBlended(vtkRenderer* ren);
+  void SetAlwaysDepthPeel(bool on) { this->AlwaysDepthPeel = on; }
+  bool GetAlwaysDepthPeel() const { return this->AlwaysDepthPeel; }
+  void SetDistributed(bool on) { this->Distributed = on; }
+  /// 0: the hull is opaque, 1: the last frame blended it (blended route), 2: depth peeling.
+  int GetTranslucencyRoute() const { return this->Route; }
+  /// Whether the hull's settings ask for partial opacity (for other hulls' decisions).
+  bool HullNeedsTranslucency() const;
+  /// The hull actor followed (its bounds are the overlay actor's).
+  vtkPVLODActor* GetHullActor() const { return this->HullActor; }
+  ///@}
+
   void Render(vtkRenderer* ren, vtkActor* act) override;
   double* GetBounds() override;
   using vtkMapper::GetBounds;
@@ -87,9 +116,11 @@ protected:
   vtkBEFiberHullSilhouetteMapper();
   ~vtkBEFiberHullSilhouetteMapper() override;
 
-  /// The pixel rectangle (x, y, width, height; in: the viewport) that holds the hull's
-  /// bounding box on screen, grown by the line width; unchanged when a corner is behind the eye.
-  void ScreenRectangle(vtkRenderer* ren, vtkMapper* hull, vtkMatrix4x4* placement, int rect[4]);
+  /// The pixel rectangle (x, y, width, height; in: the viewport) that holds the hull on
+  /// screen (its projected points, or for very large hulls its projected bounding box),
+  /// grown by pad pixels; unchanged when a point is behind the eye.
+  void ScreenRectangle(vtkRenderer* ren, vtkDataObject* data, vtkMapper* hull,
+    vtkMatrix4x4* placement, double pad, int rect[4]);
 
   vtkPVLODActor* HullActor = nullptr;
   vtkDataObject* WholeHull = nullptr;
@@ -101,6 +132,18 @@ protected:
   vtkNew<vtkBEFiberHullMapper> DepthMapper;
   vtkNew<vtkBEFiberHullMapper> DepthLODMapper;
   vtkNew<vtkActor> DepthActor;
+  // draws the blended route's translucent fragments with the hull actor's look
+  vtkNew<vtkActor> BlendActor;
+
+  /// Gives actor the hull actor's placement (returned in placement).
+  void FollowPlacement(vtkActor* actor, vtkMatrix4x4* placement);
+
+  /// The hull mapper the hull actor draws with now (vtkPVLODActor's choice), or null.
+  vtkBEFiberHullMapper* SelectHullMapper();
+
+  /// Whether the hull's look allows the blended route: opaque property and colors, surface
+  /// representation, no textures, no separate back-face property.
+  bool BlendableLook() const;
 
   vtkOpenGLFramebufferObject* Framebuffer = nullptr;
   vtkTextureObject* DepthTexture = nullptr; // the framebuffer's only attachment
@@ -109,6 +152,9 @@ protected:
   double Width = 1.5;
   double Color[3] = { 0.0, 0.0, 0.0 };
   double DepthThreshold = 0.02;
+  bool AlwaysDepthPeel = false;
+  bool Distributed = false;
+  int Route = 0;
 
 private:
   vtkBEFiberHullSilhouetteMapper(const vtkBEFiberHullSilhouetteMapper&) = delete;

@@ -23,6 +23,7 @@ uniform float bePlaneMaxWorld;  // cap of the outline band in world units
 uniform float beCutOpacity;
 uniform float beAlphaCut;       // drop fragments fainter than this (silhouette depth pass)
 uniform int beDither;           // screen-door instead of blended partial opacity
+uniform int beLayer;            // 0 every fragment, 1 only opaque ones, 2 only translucent ones
 const float beBayer[16] = float[16](0.0, 8.0, 2.0, 10.0, 12.0, 4.0, 14.0, 6.0,
                                     3.0, 11.0, 1.0, 9.0, 15.0, 7.0, 13.0, 5.0);
 uniform int beParallel;
@@ -31,13 +32,27 @@ uniform vec3 beOverlapColor;
 uniform float beOverlapOpacity;
 uniform float beOverlapWidth;   // pixels
 //BE::UniformFlow
-  // derivatives before any discard
-  float bePlaneDist = dot(bePlaneVC.xyz, beVertexVC.xyz) + bePlaneVC.w;
-  float bePlaneFw = fwidth(bePlaneDist);
-  vec3 beFaceN = normalize(cross(dFdx(beVertexVC.xyz), dFdy(beVertexVC.xyz)));
+  // derivatives before any discard, and only for the mode that needs them (a branch on a
+  // uniform is uniform control flow, so the derivatives stay defined)
+  float bePlaneDist = 0.0;
+  float bePlaneFw = 0.0;
+  if (beMode == 4)
+  {
+    bePlaneDist = dot(bePlaneVC.xyz, beVertexVC.xyz) + bePlaneVC.w;
+    bePlaneFw = fwidth(bePlaneDist);
+  }
+  vec3 beFaceN = vec3(0.0, 0.0, 1.0);
+  if (beMode == 3)
+  {
+    beFaceN = normalize(cross(dFdx(beVertexVC.xyz), dFdy(beVertexVC.xyz)));
+  }
 #ifdef BE_OVERLAP
   float beOv = beOverlapV;
-  float beOvFw = fwidth(beOv);
+  float beOvFw = 0.0;
+  if (beMarkOverlap != 0)
+  {
+    beOvFw = fwidth(beOv);
+  }
 #endif
 //BE::Clip
   // beKeep: 1 where the hull stays, 0 where a cutaway removes it; beEdge: 1 on an outline
@@ -81,17 +96,10 @@ uniform float beOverlapWidth;   // pixels
   {
     discard;
   }
-//BE::Light
-  // after VTK's lighting: the view-vector cutaway and the outline colors
-  if (beEdge == 1)
-  {
-    gl_FragData[0].rgb = bePlaneColor;
-  }
-  else if (beEdge == 2)
-  {
-    gl_FragData[0].rgb = beOverlapColor;
-  }
-  else
+//BE::Layer
+  // after VTK's normal, before its lighting: the view-vector cutaway (it needs the normal),
+  // then which fragments this draw keeps, so a dropped fragment costs no shading
+  if (beEdge == 0)
   {
     if (beMode == 3 && gl_FrontFacing)
     {
@@ -107,22 +115,48 @@ uniform float beOverlapWidth;   // pixels
       float lo = max(beFacing - beFacingSmooth, 0.0);
       float cut = beFacing > lo ? smoothstep(lo, beFacing, facing) : step(beFacing, facing);
       beAlpha *= mix(1.0, beCutOpacity, cut);
-      if (beAlpha < beAlphaCut)
+      // as in the other cuts, what is cut away completely leaves no fragment (no layer for
+      // depth peeling to peel)
+      if (beAlpha <= 0.0 || beAlpha < beAlphaCut)
       {
         discard;
       }
     }
-    if (beDither != 0 && beAlphaCut <= 0.0)
+    // the blended route draws the opaque fragments in the opaque pass and the partly
+    // transparent ones after it (vtkBEFiberHullSilhouetteMapper::RenderBlended)
+    if (beLayer != 0 && (beDither == 0 || beAlphaCut > 0.0))
     {
-      // ordered dither: keep the fragment where its opacity beats the pixel's threshold
-      ivec2 q = ivec2(mod(gl_FragCoord.xy, 4.0));
-      if (beAlpha < (beBayer[q.y * 4 + q.x] + 0.5) / 16.0)
+      float beFinal = opacity * beAlpha;
+      if ((beLayer == 1 && beFinal < 1.0) || (beLayer == 2 && beFinal >= 1.0))
       {
         discard;
       }
     }
-    else
+  }
+  else if (beLayer == 2)
+  {
+    discard; // outlines are opaque
+  }
+//BE::Light
+  // after VTK's lighting: the outline colors and the cutaways' opacity
+  if (beEdge == 1)
+  {
+    gl_FragData[0].rgb = bePlaneColor;
+  }
+  else if (beEdge == 2)
+  {
+    gl_FragData[0].rgb = beOverlapColor;
+  }
+  else if (beDither != 0 && beAlphaCut <= 0.0)
+  {
+    // ordered dither: keep the fragment where its opacity beats the pixel's threshold
+    ivec2 q = ivec2(mod(gl_FragCoord.xy, 4.0));
+    if (beAlpha < (beBayer[q.y * 4 + q.x] + 0.5) / 16.0)
     {
-      gl_FragData[0].a *= beAlpha;
+      discard;
     }
+  }
+  else
+  {
+    gl_FragData[0].a *= beAlpha;
   }
