@@ -3,6 +3,12 @@
 #include "vtkBEFiberHullMapperHelper.h"
 
 #include "vtkObjectFactory.h"
+#include "vtkOpenGLRenderWindow.h"
+#include "vtkOpenGLState.h"
+#include "vtkRenderer.h"
+#include "vtk_glew.h"
+
+#include <algorithm>
 
 #include <cmath>
 
@@ -107,6 +113,31 @@ bool vtkBEFiberHullMapper::BackFacesCanBeTranslucent() const
   }
   return (this->CutawayMode == MARKER || this->CutawayMode == PLANE) &&
     this->CutawayOpacity > 0.0 && this->CutawayOpacity < 1.0;
+}
+
+//------------------------------------------------------------------------------
+void vtkBEFiberHullMapper::ViewCenterCircle(
+  vtkRenderer* ren, double center[2], double& radius, double offset[2]) const
+{
+  vtkOpenGLRenderWindow* win = static_cast<vtkOpenGLRenderWindow*>(ren->GetRenderWindow());
+  int* winSize = win->GetSize();
+  int scale[2];
+  win->GetTileScale(scale);
+  double tileVP[4];
+  win->GetTileViewport(tileVP);
+  const double full[2] = { static_cast<double>(winSize[0]) * scale[0],
+    static_cast<double>(winSize[1]) * scale[1] };
+  int w, h, x0, y0;
+  ren->GetTiledSizeAndOrigin(&w, &h, &x0, &y0);
+  int glvp[4];
+  win->GetState()->vtkglGetIntegerv(GL_VIEWPORT, glvp);
+  offset[0] = tileVP[0] * full[0] + x0 - glvp[0];
+  offset[1] = tileVP[1] * full[1] + y0 - glvp[1];
+  const double* vp = ren->GetViewport();
+  center[0] = 0.5 * (vp[0] + vp[2]) * full[0];
+  center[1] = 0.5 * (vp[1] + vp[3]) * full[1];
+  const double shortSide = std::min((vp[2] - vp[0]) * full[0], (vp[3] - vp[1]) * full[1]);
+  radius = this->CutawayRadius * shortSide;
 }
 
 //------------------------------------------------------------------------------

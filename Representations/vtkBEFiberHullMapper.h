@@ -192,6 +192,12 @@ public:
   int GetRenderLayer() const { return this->RenderLayer; }
   ///@}
 
+  /// The view-centre cut in pixels of the whole image (tile-aware: large screenshots render
+  /// in tiles): its centre and radius (without the soft edge), and the offset that takes the
+  /// current framebuffer's pixel coordinates (gl_FragCoord) to the whole image's, for the
+  /// current GL viewport. Needs the renderer's context current.
+  void ViewCenterCircle(vtkRenderer* ren, double center[2], double& radius, double offset[2]) const;
+
   /// Copies every cutaway and marking setting from another hull mapper.
   void CopyHullSettings(vtkBEFiberHullMapper* other);
 

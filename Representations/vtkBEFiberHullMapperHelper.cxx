@@ -231,35 +231,22 @@ void vtkBEFiberHullMapperHelper::SetMapperShaderParameters(
   }
   setf("bePlaneMaxWorld", diag > 0.0 ? 0.02 * diag : 1.0);
 
-  // Pixels of the whole image (tile-aware: large screenshots render in tiles), relative to
-  // whatever viewport is current (the window's, or the silhouette pass's own texture).
-  vtkOpenGLRenderWindow* win = static_cast<vtkOpenGLRenderWindow*>(ren->GetRenderWindow());
-  int* winSize = win->GetSize();
-  int scale[2];
-  win->GetTileScale(scale);
-  double tileVP[4];
-  win->GetTileViewport(tileVP);
-  const double full[2] = { static_cast<double>(winSize[0]) * scale[0],
-    static_cast<double>(winSize[1]) * scale[1] };
-  int w, h, x0, y0;
-  ren->GetTiledSizeAndOrigin(&w, &h, &x0, &y0);
-  int glvp[4];
-  win->GetState()->vtkglGetIntegerv(GL_VIEWPORT, glvp);
-  float offset[2] = { static_cast<float>(tileVP[0] * full[0] + x0 - glvp[0]),
-    static_cast<float>(tileVP[1] * full[1] + y0 - glvp[1]) };
+  // Pixels of the whole image (tile-aware), relative to whatever viewport is current (the
+  // window's, or the silhouette pass's own texture).
+  double center[2];
+  double radius;
+  double offset[2];
+  p->ViewCenterCircle(ren, center, radius, offset);
   if (prog->IsUniformUsed("beFragOffset"))
   {
-    prog->SetUniform2f("beFragOffset", offset);
+    float f[2] = { static_cast<float>(offset[0]), static_cast<float>(offset[1]) };
+    prog->SetUniform2f("beFragOffset", f);
   }
-  double* vp = ren->GetViewport();
-  float center[2] = { static_cast<float>(0.5 * (vp[0] + vp[2]) * full[0]),
-    static_cast<float>(0.5 * (vp[1] + vp[3]) * full[1]) };
   if (prog->IsUniformUsed("beViewCenter"))
   {
-    prog->SetUniform2f("beViewCenter", center);
+    float f[2] = { static_cast<float>(center[0]), static_cast<float>(center[1]) };
+    prog->SetUniform2f("beViewCenter", f);
   }
-  const double shortSide = std::min((vp[2] - vp[0]) * full[0], (vp[3] - vp[1]) * full[1]);
-  const double radius = p->GetCutawayRadius() * shortSide;
   setf("beViewRadius", radius);
   setf("beViewSmooth", p->GetCutawaySmoothness() * radius);
 }

@@ -301,26 +301,18 @@ bool vtkBEFiberHullSilhouetteMapper::RenderBlended(vtkRenderer* ren)
     !source->BackFacesCanBeTranslucent()) // (no partly transparent intersection marking)
   {
     // Only the view-centre circle (its soft edge included) holds partly transparent
-    // fragments: scissor to its square (the shader's pixel arithmetic, tile-aware).
-    int* winSize = win->GetSize();
-    int scale[2];
-    win->GetTileScale(scale);
-    double tileVP[4];
-    win->GetTileViewport(tileVP);
-    const double full[2] = { static_cast<double>(winSize[0]) * scale[0],
-      static_cast<double>(winSize[1]) * scale[1] };
-    int tw, th, tx0, ty0;
-    ren->GetTiledSizeAndOrigin(&tw, &th, &tx0, &ty0);
+    // fragments: scissor to its square, in the current framebuffer's pixels.
+    double center[2];
+    double radius;
+    double offset[2];
+    source->ViewCenterCircle(ren, center, radius, offset);
+    const double r = radius * (1.0 + source->GetCutawaySmoothness()) + 2.0;
     int glvp[4];
     ostate->vtkglGetIntegerv(GL_VIEWPORT, glvp);
-    const double* vp = ren->GetViewport();
-    const double shortSide = std::min((vp[2] - vp[0]) * full[0], (vp[3] - vp[1]) * full[1]);
-    const double r = source->GetCutawayRadius() * shortSide * (1.0 + source->GetCutawaySmoothness()) + 2.0;
     int box[4];
     for (int k = 0; k < 2; ++k)
     {
-      const double offset = tileVP[k] * full[k] + (k == 0 ? tx0 : ty0) - glvp[k];
-      const double c = 0.5 * (vp[k] + vp[k + 2]) * full[k] - offset;
+      const double c = center[k] - offset[k];
       const int lo = std::max(glvp[k], static_cast<int>(std::floor(c - r)));
       const int hi = std::min(glvp[k] + glvp[k + 2], static_cast<int>(std::ceil(c + r)));
       box[k] = lo;
