@@ -120,13 +120,11 @@ void vtkBEFiberHullMapper::ViewCenterCircle(
   vtkRenderer* ren, double center[2], double& radius, double offset[2]) const
 {
   vtkOpenGLRenderWindow* win = static_cast<vtkOpenGLRenderWindow*>(ren->GetRenderWindow());
+  // the whole image: vtkWindow::GetSize() is already the window's size times its tile scale
   int* winSize = win->GetSize();
-  int scale[2];
-  win->GetTileScale(scale);
   double tileVP[4];
   win->GetTileViewport(tileVP);
-  const double full[2] = { static_cast<double>(winSize[0]) * scale[0],
-    static_cast<double>(winSize[1]) * scale[1] };
+  const double full[2] = { static_cast<double>(winSize[0]), static_cast<double>(winSize[1]) };
   int w, h, x0, y0;
   ren->GetTiledSizeAndOrigin(&w, &h, &x0, &y0);
   int glvp[4];

@@ -185,6 +185,17 @@ ends &= foot
 report("viewcenter", red_inside=red(img)[inner].mean(), hull_at_ends=hullish(img)[ends].mean())
 betest.check(red(img)[inner].mean() > 0.15, "no fibers inside the view-centre cut")
 betest.check(hullish(img)[ends].mean() > 0.8, "the hull is missing outside the view-centre cut")
+# a screenshot larger than the view renders in tiles (4 here): the circle stays around the
+# whole image's centre, the same size relative to it
+tpath = os.path.join(betest.OUTPUT, "fiber_hull_viewcenter_tiled_%s.png" % mode)
+SaveScreenshot(tpath, view, ImageResolution=[2 * W, 2 * H])
+timg = betest.read_png(tpath)[::-1][::2, ::2]
+report("viewcenter tiled", red_inside=red(timg)[inner].mean(), hull_at_ends=hullish(timg)[ends].mean())
+# (thinner lines after the 2x subsampling: 0.47 against 0.60; with the circle misplaced 0.15)
+betest.check(red(timg)[inner].mean() > 0.6 * red(img)[inner].mean(),
+             "too few fibers inside the view-centre cut of a tiled screenshot: %.3f, untiled %.3f"
+             % (red(timg)[inner].mean(), red(img)[inner].mean()))
+betest.check(hullish(timg)[ends].mean() > 0.8, "the hull is missing outside the view-centre cut of a tiled screenshot")
 
 # --- 4. view vector: see-through where the hull faces the viewer ----------------------------
 hd.CutawayMode = "ViewVector"
