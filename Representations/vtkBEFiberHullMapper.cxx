@@ -1,6 +1,7 @@
 #include "vtkBEFiberHullMapper.h"
 
 #include "vtkBEFiberHullMapperHelper.h"
+#include "vtkBEFiberHullSilhouetteMapper.h"
 
 #include "vtkObjectFactory.h"
 #include "vtkOpenGLRenderWindow.h"
@@ -136,6 +137,22 @@ void vtkBEFiberHullMapper::ViewCenterCircle(
   center[1] = 0.5 * (vp[1] + vp[3]) * full[1];
   const double shortSide = std::min((vp[2] - vp[0]) * full[0], (vp[3] - vp[1]) * full[1]);
   radius = this->CutawayRadius * shortSide;
+}
+
+//------------------------------------------------------------------------------
+void vtkBEFiberHullMapper::SetSilhouettes(vtkBEFiberHullSilhouetteMapper* s)
+{
+  this->Silhouettes = s;
+}
+
+//------------------------------------------------------------------------------
+void vtkBEFiberHullMapper::Render(vtkRenderer* ren, vtkActor* act)
+{
+  if (this->Silhouettes && this->Silhouettes->RenderDeferred(ren, act, this))
+  {
+    return;
+  }
+  this->Superclass::Render(ren, act);
 }
 
 //------------------------------------------------------------------------------

@@ -36,7 +36,11 @@
 #include "BundleExplorerRepresentationsModule.h" // for export macro
 #include "vtkCompositePolyDataMapper2.h"
 
+#include "vtkWeakPointer.h" // for the silhouette mapper
+
 #include <string> // for std::string
+
+class vtkBEFiberHullSilhouetteMapper;
 
 class BUNDLEEXPLORERREPRESENTATIONS_EXPORT vtkBEFiberHullMapper : public vtkCompositePolyDataMapper2
 {
@@ -210,6 +214,16 @@ public:
   void CountBufferBuild() { ++this->BufferBuilds; }
   ///@}
 
+  ///@{
+  /// The silhouette mapper that may take over this mapper's opaque draw (not owned): when
+  /// it says so for a frame, the hull is drawn into its offscreen image and composited
+  /// together with the silhouettes (one hull draw for both; see
+  /// vtkBEFiberHullSilhouetteMapper::RenderDeferred). RenderDirect draws as VTK would.
+  void SetSilhouettes(vtkBEFiberHullSilhouetteMapper* s);
+  void Render(vtkRenderer* ren, vtkActor* act) override;
+  void RenderDirect(vtkRenderer* ren, vtkActor* act) { this->Superclass::Render(ren, act); }
+  ///@}
+
   /// When the overlap upload settings last changed (helpers rebuild their buffers after it).
   vtkMTimeType GetOverlapTime() const { return this->OverlapTime.GetMTime(); }
 
@@ -243,6 +257,7 @@ protected:
   int ShaderBuilds = 0;
   int BufferBuilds = 0;
   vtkTimeStamp OverlapTime;
+  vtkWeakPointer<vtkBEFiberHullSilhouetteMapper> Silhouettes;
 
 private:
   vtkBEFiberHullMapper(const vtkBEFiberHullMapper&) = delete;

@@ -51,6 +51,8 @@ vtkBEFiberHullRepresentation::vtkBEFiberHullRepresentation()
 
   this->SilhouetteMapper = vtkBEFiberHullSilhouetteMapper::New();
   this->SilhouetteMapper->SetHull(this->Actor, Hull(this->Mapper), Hull(this->LODMapper));
+  Hull(this->Mapper)->SetSilhouettes(this->SilhouetteMapper);
+  Hull(this->LODMapper)->SetSilhouettes(this->SilhouetteMapper);
   this->SilhouetteActor = vtkBEFiberHullOverlayActor::New();
   this->SilhouetteActor->SetMapper(this->SilhouetteMapper);
   this->SilhouetteActor->SetPickable(0);
@@ -270,6 +272,12 @@ void vtkBEFiberHullRepresentation::SetAlwaysDepthPeel(bool on)
 {
   this->SilhouetteMapper->SetAlwaysDepthPeel(on);
 }
+int vtkBEFiberHullRepresentation::GetSilhouettePass()
+{
+  return this->SilhouetteMapper->GetSilhouettePass();
+}
+
+//------------------------------------------------------------------------------
 int vtkBEFiberHullRepresentation::GetTranslucencyRoute()
 {
   return this->SilhouetteMapper->GetTranslucencyRoute();

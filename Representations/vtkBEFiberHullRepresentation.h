@@ -71,6 +71,8 @@ public:
   /// took: 0 opaque, 1 blended, 2 depth peeling (for tests).
   void SetAlwaysDepthPeel(bool on);
   int GetTranslucencyRoute();
+  /// How the last frame drew the silhouettes (vtkBEFiberHullSilhouetteMapper::GetSilhouettePass).
+  int GetSilhouettePass();
   ///@}
 
   void SetVisibility(bool val) override;

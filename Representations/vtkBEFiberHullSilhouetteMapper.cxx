@@ -63,9 +63,14 @@ vtkBEFiberHullSilhouetteMapper::~vtkBEFiberHullSilhouetteMapper()
   {
     this->Framebuffer->Delete();
   }
-  if (this->DepthTexture)
+  for (vtkObject* o : { static_cast<vtkObject*>(this->DepthTexture),
+         static_cast<vtkObject*>(this->DeferFramebuffer),
+         static_cast<vtkObject*>(this->DeferDepth), static_cast<vtkObject*>(this->DeferColor) })
   {
-    this->DepthTexture->Delete();
+    if (o)
+    {
+      o->Delete();
+    }
   }
 }
 
@@ -101,6 +106,17 @@ void vtkBEFiberHullSilhouetteMapper::ReleaseGraphicsResources(vtkWindow* win)
   if (this->DepthTexture)
   {
     this->DepthTexture->ReleaseGraphicsResources(win);
+  }
+  if (this->DeferFramebuffer)
+  {
+    this->DeferFramebuffer->ReleaseGraphicsResources(win);
+  }
+  for (vtkTextureObject* t : { this->DeferDepth, this->DeferColor })
+  {
+    if (t)
+    {
+      t->ReleaseGraphicsResources(win);
+    }
   }
   if (this->Quad)
   {
@@ -184,17 +200,16 @@ void vtkBEFiberHullSilhouetteMapper::PrepareFrame(vtkRenderer* ren, vtkActor* se
   }
   const bool wants = this->HullNeedsTranslucency();
   bool blended = wants && !this->AlwaysDepthPeel && !this->Distributed && this->BlendableLook();
-  if (blended)
+  // The hull's actor must render after this one (so the route is set before it draws); for
+  // the blended route nothing else may need the translucent pass or blend after it.
+  int index = 0;
+  int selfIndex = -1;
+  int hullIndex = -1;
   {
-    // Nothing else may need the translucent pass or blend after it, and the hull's actor
-    // must render after this one (so the route is set before it draws).
-    int index = 0;
-    int selfIndex = -1;
-    int hullIndex = -1;
     vtkPropCollection* props = ren->GetViewProps();
     vtkCollectionSimpleIterator it;
     props->InitTraversal(it);
-    for (vtkProp* p = props->GetNextProp(it); p && blended; p = props->GetNextProp(it), ++index)
+    for (vtkProp* p = props->GetNextProp(it); p; p = props->GetNextProp(it), ++index)
     {
       if (p == self)
       {
@@ -204,7 +219,7 @@ void vtkBEFiberHullSilhouetteMapper::PrepareFrame(vtkRenderer* ren, vtkActor* se
       {
         hullIndex = index;
       }
-      else if (!p->GetVisibility())
+      else if (!blended || !p->GetVisibility())
       {
         continue;
       }
@@ -218,9 +233,18 @@ void vtkBEFiberHullSilhouetteMapper::PrepareFrame(vtkRenderer* ren, vtkActor* se
         blended = false;
       }
     }
-    blended = blended && selfIndex >= 0 && hullIndex > selfIndex;
   }
+  const bool ordered = selfIndex >= 0 && hullIndex > selfIndex;
+  blended = blended && ordered;
   this->Route = !wants ? 0 : (blended ? 1 : 2);
+  this->Pass = 0;
+  // One hull draw for the hull and its silhouettes where the hull is opaque and whole here
+  // (see RenderDeferred). Not on the blended route: there the silhouettes follow what is
+  // seen of the partly transparent fragments too (the depth pass keeps those over half
+  // opaque), which the opaque draw leaves out.
+  const char* separate = std::getenv("BE_SILHOUETTE_DEPTH_PASS");
+  this->DeferArmed = this->Width > 0.0 && this->Route == 0 && !this->Distributed && ordered &&
+    !(separate && *separate && *separate != '0');
   const bool force = wants && !blended;
   if ((this->HullActor->GetForceTranslucent() != 0) != force)
   {
@@ -238,6 +262,7 @@ void vtkBEFiberHullSilhouetteMapper::PrepareFrame(vtkRenderer* ren, vtkActor* se
 //------------------------------------------------------------------------------
 bool vtkBEFiberHullSilhouetteMapper::RenderBlended(vtkRenderer* ren)
 {
+  this->DeferArmed = false; // (the opaque pass is over; this draw is not the hull's own)
   if (this->Route != 1 || ren->GetSelector() || !this->HullActor || !this->HullMapper ||
     !this->HullActor->GetVisibility())
   {
@@ -347,12 +372,161 @@ bool vtkBEFiberHullSilhouetteMapper::RenderBlended(vtkRenderer* ren)
 }
 
 //------------------------------------------------------------------------------
-void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUsed(act))
+bool vtkBEFiberHullSilhouetteMapper::TargetSize(vtkRenderer* ren, int& w, int& h)
 {
-  if (ren->GetSelector() || this->Width <= 0.0 || !this->HullActor || !this->HullMapper ||
-    !this->HullActor->GetVisibility())
+  int x0, y0;
+  ren->GetTiledSizeAndOrigin(&w, &h, &x0, &y0);
+  return w >= 1 && h >= 1;
+}
+
+//------------------------------------------------------------------------------
+void vtkBEFiberHullSilhouetteMapper::EnsureTarget(vtkOpenGLRenderWindow* win,
+  vtkOpenGLFramebufferObject*& fbo, vtkTextureObject*& depth, vtkTextureObject** color, int w,
+  int h)
+{
+  if (!fbo)
+  {
+    fbo = vtkOpenGLFramebufferObject::New();
+    depth = vtkTextureObject::New();
+  }
+  if (color && !*color)
+  {
+    *color = vtkTextureObject::New();
+  }
+  fbo->SetContext(win);
+  depth->SetContext(win);
+  if (color)
+  {
+    (*color)->SetContext(win);
+  }
+  auto stale = [w, h](vtkTextureObject* t) {
+    return t->GetWidth() != static_cast<unsigned int>(w) ||
+      t->GetHeight() != static_cast<unsigned int>(h) || !t->GetHandle();
+  };
+  if (!stale(depth) && !(color && stale(*color)))
   {
     return;
+  }
+  for (vtkTextureObject* t : { depth, color ? *color : nullptr })
+  {
+    if (t)
+    {
+      t->SetWrapS(vtkTextureObject::ClampToEdge);
+      t->SetWrapT(vtkTextureObject::ClampToEdge);
+      t->SetMinificationFilter(vtkTextureObject::Nearest);
+      t->SetMagnificationFilter(vtkTextureObject::Nearest);
+    }
+  }
+  depth->AllocateDepth(w, h, vtkTextureObject::Float32);
+  if (color)
+  {
+    (*color)->Allocate2D(w, h, 4, VTK_UNSIGNED_CHAR);
+  }
+  vtkOpenGLState* ostate = win->GetState();
+  ostate->PushFramebufferBindings();
+  fbo->Bind();
+  fbo->AddDepthAttachment(depth);
+  if (color)
+  {
+    fbo->AddColorAttachment(0, *color);
+  }
+  ostate->PopFramebufferBindings();
+}
+
+//------------------------------------------------------------------------------
+bool vtkBEFiberHullSilhouetteMapper::RenderDeferred(
+  vtkRenderer* ren, vtkActor* act, vtkBEFiberHullMapper* mapper)
+{
+  if (!this->DeferArmed || ren->GetSelector() || this->Width <= 0.0 ||
+    (mapper != this->HullMapper && mapper != this->HullLODMapper))
+  {
+    return false;
+  }
+  this->DeferArmed = false;
+  vtkDataObject* data = mapper->GetInputDataObject(0, 0);
+  int w, h;
+  if (!data || !TargetSize(ren, w, h))
+  {
+    return false;
+  }
+  vtkOpenGLRenderWindow* win = static_cast<vtkOpenGLRenderWindow*>(ren->GetRenderWindow());
+  vtkOpenGLState* ostate = win->GetState();
+  EnsureTarget(win, this->DeferFramebuffer, this->DeferDepth, &this->DeferColor, w, h);
+
+  static const bool timing = std::getenv("BE_SILHOUETTE_TIMING") != nullptr;
+  auto mark = [](bool on) {
+    if (on)
+    {
+      glFinish();
+    }
+    return std::chrono::steady_clock::now();
+  };
+  const auto t0 = mark(timing);
+
+  // The hull's pixel rectangle; the edge pass reads the depth up to the line width (plus a
+  // pixel) beyond it, so the hull's image is cleared and drawn that much larger.
+  int x0, y0;
+  ren->GetTiledSizeAndOrigin(&w, &h, &x0, &y0);
+  vtkNew<vtkMatrix4x4> placement;
+  this->HullActor->GetMatrix(placement);
+  int rect[4] = { x0, y0, w, h };
+  this->ScreenRectangle(ren, data, mapper, placement, this->Width + 2.0, rect);
+  const int grow = static_cast<int>(std::ceil(this->Width)) + 1;
+  const int dx0 = std::max(0, rect[0] - x0 - grow);
+  const int dy0 = std::max(0, rect[1] - y0 - grow);
+  const int dx1 = std::min(w, rect[0] - x0 + rect[2] + grow);
+  const int dy1 = std::min(h, rect[1] - y0 + rect[3] + grow);
+  {
+    // the hull's opaque draw, exactly as VTK would do it into the window (same actor, same
+    // state: blending, face culling), only into the offscreen image
+    ostate->PushFramebufferBindings();
+    this->DeferFramebuffer->Bind();
+    this->DeferFramebuffer->ActivateDrawBuffer(0);
+    this->DeferFramebuffer->ActivateReadBuffer(0);
+    vtkOpenGLState::ScopedglViewport viewport(ostate);
+    vtkOpenGLState::ScopedglScissor scissor(ostate);
+    vtkOpenGLState::ScopedglClearColor clearColor(ostate);
+    vtkOpenGLState::ScopedglDepthMask depthMask(ostate);
+    vtkOpenGLState::ScopedglColorMask colorMask(ostate);
+    vtkOpenGLState::ScopedglEnableDisable scissorTest(ostate, GL_SCISSOR_TEST);
+    ostate->vtkglViewport(0, 0, w, h);
+    ostate->vtkglEnable(GL_SCISSOR_TEST);
+    ostate->vtkglScissor(dx0, dy0, std::max(0, dx1 - dx0), std::max(0, dy1 - dy0));
+    GLboolean mask[4];
+    glGetBooleanv(GL_COLOR_WRITEMASK, mask); // (the pass's own; the draw keeps it)
+    ostate->vtkglDepthMask(GL_TRUE);
+    ostate->vtkglColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    ostate->vtkglClearColor(0.0, 0.0, 0.0, 0.0);
+    ostate->vtkglClearDepth(1.0);
+    ostate->vtkglClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    ostate->vtkglColorMask(mask[0], mask[1], mask[2], mask[3]);
+    mapper->RenderDirect(ren, act);
+    ostate->PopFramebufferBindings();
+  }
+  const auto t1 = mark(timing);
+  const bool ok = this->EdgePass(ren, this->DeferDepth, this->DeferColor, rect);
+  this->Pass = ok ? 2 : 0;
+  if (timing)
+  {
+    const auto t2 = mark(true);
+    std::fprintf(stderr, "[beSilhouette] hull draw %.3f ms, composite and edge pass %.3f ms\n",
+      std::chrono::duration<double, std::milli>(t1 - t0).count(),
+      std::chrono::duration<double, std::milli>(t2 - t1).count());
+  }
+  if (!ok)
+  {
+    mapper->RenderDirect(ren, act); // (the shader did not compile: at least the hull)
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
+void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUsed(act))
+{
+  if (this->DeferArmed || ren->GetSelector() || this->Width <= 0.0 || !this->HullActor ||
+    !this->HullMapper || !this->HullActor->GetVisibility())
+  {
+    return; // (armed: the hull's own draw brings the silhouettes along)
   }
   vtkBEFiberHullMapper* source = this->SelectHullMapper();
   if (!source)
@@ -385,33 +559,12 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
   vtkOpenGLRenderWindow* win = static_cast<vtkOpenGLRenderWindow*>(ren->GetRenderWindow());
   vtkOpenGLState* ostate = win->GetState();
   int w, h, x0, y0;
-  ren->GetTiledSizeAndOrigin(&w, &h, &x0, &y0);
-  if (w < 1 || h < 1)
+  if (!TargetSize(ren, w, h))
   {
     return;
   }
-
-  if (!this->Framebuffer)
-  {
-    this->Framebuffer = vtkOpenGLFramebufferObject::New();
-    this->DepthTexture = vtkTextureObject::New();
-  }
-  this->Framebuffer->SetContext(win);
-  this->DepthTexture->SetContext(win);
-  if (this->DepthTexture->GetWidth() != static_cast<unsigned int>(w) ||
-    this->DepthTexture->GetHeight() != static_cast<unsigned int>(h) ||
-    !this->DepthTexture->GetHandle())
-  {
-    this->DepthTexture->SetWrapS(vtkTextureObject::ClampToEdge);
-    this->DepthTexture->SetWrapT(vtkTextureObject::ClampToEdge);
-    this->DepthTexture->SetMinificationFilter(vtkTextureObject::Nearest);
-    this->DepthTexture->SetMagnificationFilter(vtkTextureObject::Nearest);
-    this->DepthTexture->AllocateDepth(w, h, vtkTextureObject::Float32);
-    ostate->PushFramebufferBindings();
-    this->Framebuffer->Bind();
-    this->Framebuffer->AddDepthAttachment(this->DepthTexture);
-    ostate->PopFramebufferBindings();
-  }
+  ren->GetTiledSizeAndOrigin(&w, &h, &x0, &y0);
+  EnsureTarget(win, this->Framebuffer, this->DepthTexture, nullptr, w, h);
 
   // With BE_SILHOUETTE_TIMING set, each pass is timed between glFinish() calls and printed
   // (what the two passes cost; it stalls the pipeline, so not for frame-time benchmarks).
@@ -467,8 +620,26 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
   }
 
   const auto t1 = mark(timing);
+  // 2. the edge pass over the hull's rectangle
+  if (this->EdgePass(ren, this->DepthTexture, nullptr, rect))
+  {
+    this->Pass = 1;
+  }
+  if (timing)
+  {
+    const auto t2 = mark(true);
+    std::fprintf(stderr, "[beSilhouette] depth pass %.3f ms, edge pass %.3f ms\n",
+      std::chrono::duration<double, std::milli>(t1 - t0).count(),
+      std::chrono::duration<double, std::milli>(t2 - t1).count());
+  }
+}
 
-  // 2. the edge pass over the viewport
+//------------------------------------------------------------------------------
+bool vtkBEFiberHullSilhouetteMapper::EdgePass(
+  vtkRenderer* ren, vtkTextureObject* depthTex, vtkTextureObject* colorTex, const int rect[4])
+{
+  vtkOpenGLRenderWindow* win = static_cast<vtkOpenGLRenderWindow*>(ren->GetRenderWindow());
+  vtkOpenGLState* ostate = win->GetState();
   if (!this->Quad)
   {
     this->Quad.reset(new vtkOpenGLQuadHelper(win, nullptr, vtkBEFiberHullSilhouetteFS, ""));
@@ -481,10 +652,18 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
   if (!prog)
   {
     vtkErrorMacro("the silhouette shader did not compile");
-    return;
+    return false;
   }
-  this->DepthTexture->Activate();
-  prog->SetUniformi("beDepth", this->DepthTexture->GetTextureUnit());
+  depthTex->Activate();
+  prog->SetUniformi("beDepth", depthTex->GetTextureUnit());
+  if (colorTex)
+  {
+    colorTex->Activate();
+  }
+  // (without the hull's image the color sampler is not read; it gets a valid unit)
+  prog->SetUniformi(
+    "beHullColor", colorTex ? colorTex->GetTextureUnit() : depthTex->GetTextureUnit());
+  prog->SetUniformi("beComposite", colorTex ? 1 : 0);
   prog->SetUniformf("beWidth", static_cast<float>(this->Width));
   float color[3] = { static_cast<float>(this->Color[0]), static_cast<float>(this->Color[1]),
     static_cast<float>(this->Color[2]) };
@@ -511,14 +690,12 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
     ostate->vtkglDisable(GL_BLEND);
     this->Quad->Render();
   }
-  this->DepthTexture->Deactivate();
-  if (timing)
+  if (colorTex)
   {
-    const auto t2 = mark(true);
-    std::fprintf(stderr, "[beSilhouette] depth pass %.3f ms, edge pass %.3f ms\n",
-      std::chrono::duration<double, std::milli>(t1 - t0).count(),
-      std::chrono::duration<double, std::milli>(t2 - t1).count());
+    colorTex->Deactivate();
   }
+  depthTex->Deactivate();
+  return true;
 }
 
 //------------------------------------------------------------------------------

@@ -32,6 +32,7 @@ class vtkBEFiberHullMapper;
 class vtkMatrix4x4;
 class vtkOpenGLFramebufferObject;
 class vtkOpenGLQuadHelper;
+class vtkOpenGLRenderWindow;
 class vtkPVLODActor;
 class vtkTextureObject;
 
@@ -99,11 +100,25 @@ public:
   void SetDistributed(bool on) { this->Distributed = on; }
   /// 0: the hull is opaque, 1: the last frame blended it (blended route), 2: depth peeling.
   int GetTranslucencyRoute() const { return this->Route; }
+  /// How the last frame drew the silhouettes: 0 not at all, 1 with a depth pass of their
+  /// own, 2 from the hull's own draw (RenderDeferred).
+  int GetSilhouettePass() const { return this->Pass; }
   /// Whether the hull's settings ask for partial opacity (for other hulls' decisions).
   bool HullNeedsTranslucency() const;
   /// The hull actor followed (its bounds are the overlay actor's).
   vtkPVLODActor* GetHullActor() const { return this->HullActor; }
   ///@}
+
+  /// The silhouettes without a second hull draw: when PrepareFrame armed it for this frame
+  /// (silhouettes on, hull opaque (not partly transparent), not split across ranks, this
+  /// mapper's actor before the hull's, no selection), the hull mapper hands its opaque draw
+  /// here; the hull is drawn into an offscreen color and depth image of its screen
+  /// rectangle, and one pass over that rectangle writes the hull's pixels (color and depth,
+  /// depth-tested against what is drawn) and the silhouettes found in that depth. Returns
+  /// false (the caller draws as usual) when not armed; disarms. Setting the environment
+  /// variable BE_SILHOUETTE_DEPTH_PASS=1 turns this off (for comparisons): the hull is then
+  /// drawn a second time, into a depth image of its own, as on the other routes.
+  bool RenderDeferred(vtkRenderer* ren, vtkActor* act, vtkBEFiberHullMapper* mapper);
 
   void Render(vtkRenderer* ren, vtkActor* act) override;
   double* GetBounds() override;
@@ -145,9 +160,28 @@ protected:
   /// representation, no textures, no separate back-face property.
   bool BlendableLook() const;
 
+  /// The viewport's tiled size (w, h); false when empty.
+  static bool TargetSize(vtkRenderer* ren, int& w, int& h);
+
+  /// (Re)allocates a framebuffer for w x h: a float depth texture and, with color given, an
+  /// RGBA8 color texture.
+  static void EnsureTarget(vtkOpenGLRenderWindow* win, vtkOpenGLFramebufferObject*& fbo,
+    vtkTextureObject*& depth, vtkTextureObject** color, int w, int h);
+
+  /// The pass over rect (window pixels) that draws the silhouettes found in depth, and
+  /// with color given the hull's own pixels from color and depth.
+  bool EdgePass(vtkRenderer* ren, vtkTextureObject* depth, vtkTextureObject* color,
+    const int rect[4]);
+
   vtkOpenGLFramebufferObject* Framebuffer = nullptr;
   vtkTextureObject* DepthTexture = nullptr; // the framebuffer's only attachment
+  // the deferred draw's target: the hull's color and depth
+  vtkOpenGLFramebufferObject* DeferFramebuffer = nullptr;
+  vtkTextureObject* DeferDepth = nullptr;
+  vtkTextureObject* DeferColor = nullptr;
   std::unique_ptr<vtkOpenGLQuadHelper> Quad;
+  bool DeferArmed = false;
+  int Pass = 0;
 
   double Width = 1.5;
   double Color[3] = { 0.0, 0.0, 0.0 };

@@ -394,6 +394,17 @@
         </Documentation>
       </IntVectorProperty>
 
+      <IntVectorProperty name="SilhouettePass" command="GetSilhouettePass"
+                         information_only="1" number_of_elements="1" default_values="0"
+                         panel_visibility="never">
+        <SimpleIntInformationHelper />
+        <Documentation>
+          How the last frame drew the silhouettes: 0 not at all, 1 with a hull depth pass of
+          their own, 2 from the hull's own draw (an opaque hull, not split across ranks: the
+          hull is drawn once, offscreen, and composited with its silhouettes) (for tests).
+        </Documentation>
+      </IntVectorProperty>
+
       <DoubleVectorProperty name="SilhouetteWidth" command="SetSilhouetteWidth"
                             number_of_elements="1" default_values="1.5">
         <DoubleRangeDomain name="range" min="0" max="10" />
@@ -565,6 +576,7 @@
           <Property name="ShaderBuilds" panel_visibility="never" />
           <Property name="BufferBuilds" panel_visibility="never" />
           <Property name="TranslucencyRoute" panel_visibility="never" />
+          <Property name="SilhouettePass" panel_visibility="never" />
         </ExposedProperties>
       </SubProxy>
     </Extension>

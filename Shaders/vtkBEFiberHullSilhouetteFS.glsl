@@ -4,8 +4,13 @@
 // where the linearised depth jumps between it and a neighbour up to beWidth pixels away:
 // outer contours, folds and the rims of cuts. The line gets the depth of the nearer side, so
 // fibers in front of the hull hide it and fibers behind do not.
+// With beComposite set, the texture holds the hull's own draw (color in beHullColor) and
+// this pass also writes the hull's pixels, with their depth: the hull and its silhouettes
+// from one hull draw.
 in vec2 texCoord;
 uniform sampler2D beDepth;
+uniform sampler2D beHullColor;
+uniform int beComposite;
 uniform float beWidth;         // pixels
 uniform vec3 beColor;
 uniform float beNear;
@@ -68,6 +73,12 @@ void main()
   }
   if (nearest >= 1.0)
   {
+    if (beComposite != 0 && dc < 1.0)
+    {
+      gl_FragData[0] = texelFetch(beHullColor, p, 0);
+      gl_FragDepth = dc;
+      return;
+    }
     discard;
   }
   gl_FragData[0] = vec4(beColor, 1.0);

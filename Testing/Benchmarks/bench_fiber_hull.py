@@ -7,7 +7,8 @@ frame, so each frame really renders (no cached image).
 Scene: the phantom (--fibers fibers), the hull of bundle 0 with its Overlap against bundle 1,
 both bundles as lines; window --size (default 1024 x 1024, the paper's resolution).
 Configurations: Surface; Fiber Hull without silhouettes; Fiber Hull with silhouettes (1.5 px)
-and each cutaway mode (the partly transparent ones take the blended route: the hull is the
+(for the uncut and the marker-cut hull also with the silhouettes' own hull depth pass,
+BE_SILHOUETTE_DEPTH_PASS=1, instead of the hull's own draw) and each cutaway mode (the partly transparent ones take the blended route: the hull is the
 only translucent object), the translucent ones also with DitheredTransparency and two with
 AlwaysDepthPeel (ParaView's depth peeling); translucent Surface for scale (what depth
 peeling costs ParaView's own representation); the ratio to Surface is printed for each.
@@ -15,6 +16,7 @@ peeling costs ParaView's own representation); the ratio to Surface is printed fo
     pvpython Testing/Benchmarks/bench_fiber_hull.py --plugin BUILD/lib/paraview-5.11/plugins/BundleExplorer/BundleExplorer.so
 """
 import argparse
+import os
 import statistics
 import time
 
@@ -58,8 +60,13 @@ configs = [
     ("Surface", dict(rep="Surface")),
     ("Fiber Hull, no silhouettes", dict(rep="Fiber Hull", SilhouetteWidth=0, CutawayMode="None")),
     ("Fiber Hull, silhouettes", dict(rep="Fiber Hull", SilhouetteWidth=1.5, CutawayMode="None")),
+    ("silhouettes, own depth pass", dict(rep="Fiber Hull", SilhouetteWidth=1.5, CutawayMode="None",
+                                         separate=1)),
     ("Marker", dict(rep="Fiber Hull", SilhouetteWidth=1.5, CutawayMode="Marker",
                     MarkerPosition=[center[0], center[1], b[5]], MarkerRadius=8)),
+    ("Marker, own depth pass", dict(rep="Fiber Hull", SilhouetteWidth=1.5, CutawayMode="Marker",
+                                    MarkerPosition=[center[0], center[1], b[5]], MarkerRadius=8,
+                                    separate=1)),
     ("ViewCenter", dict(rep="Fiber Hull", SilhouetteWidth=1.5, CutawayMode="ViewCenter")),
     ("ViewVector", dict(rep="Fiber Hull", SilhouetteWidth=1.5, CutawayMode="ViewVector")),
     ("Plane", dict(rep="Fiber Hull", SilhouetteWidth=1.5, CutawayMode="Plane", PlaneOrigin=center)),
@@ -80,13 +87,16 @@ configs = [
 
 
 def apply(cfg):
+    # the silhouettes' own hull depth pass instead of the hull's own draw (opaque hulls; read
+    # by the rendering process every frame)
+    os.environ["BE_SILHOUETTE_DEPTH_PASS"] = str(cfg.get("separate", 0))
     hd.SetRepresentationType(cfg["rep"])
     hd.Opacity = cfg.get("Opacity", 1.0)
     if cfg["rep"] == "Fiber Hull":
         hd.DitheredTransparency = cfg.get("DitheredTransparency", 0)
         hd.AlwaysDepthPeel = cfg.get("AlwaysDepthPeel", 0)
     for k, v in cfg.items():
-        if k not in ("rep", "Opacity", "DitheredTransparency", "AlwaysDepthPeel"):
+        if k not in ("rep", "Opacity", "DitheredTransparency", "AlwaysDepthPeel", "separate"):
             setattr(hd, k, v)
     if "IntersectionMarking" not in cfg and cfg["rep"] == "Fiber Hull":
         hd.IntersectionMarking = 0
@@ -113,7 +123,6 @@ for name, _ in configs:
     m = statistics.median(times[name])
     print("%-32s %10.1f %8.2f" % (name, 1000 * m, m / base), flush=True)
 if args.json:
-    import os
     import sys
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     import bejson
@@ -121,7 +130,7 @@ if args.json:
     # no target; translucent Surface is there for scale)
     ratios = []
     for name, cfg in configs[1:]:
-        cut = cfg.get("CutawayMode", "None") != "None"
+        cut = cfg.get("CutawayMode", "None") != "None" and not cfg.get("separate")
         ratios.append(bejson.ratio(name, statistics.median(times[name]) / base, "x",
                                    "<=" if cut else None, 1.3 if cut else None))
     hull_ms = [statistics.median(times[n]) for n, c in configs if c["rep"] == "Fiber Hull"]

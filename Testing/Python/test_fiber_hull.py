@@ -330,6 +330,71 @@ hd.Position = [0.0, 0.0, 0.0]
 view.CameraPosition, view.CameraFocalPoint = cam0
 hd.CutawayMode = "None"
 
+# --- 6c. one hull draw for the hull and its silhouettes ------------------------------------
+# An opaque hull that is whole in this process is drawn once, offscreen, and composited with
+# its silhouettes (SilhouettePass 2); the image must be the one the separate depth pass gives
+# (BE_SILHOUETTE_DEPTH_PASS=1, read by the rendering process each frame: builtin and pvbatch
+# only). Partly transparent hulls (blended route) and hulls split across ranks keep the depth
+# pass (SilhouettePass 1). Checked in a tiled screenshot too, and with the hull moved.
+
+
+def silhouette_pass():
+    hd.UpdatePropertyInformation()
+    return hd.GetProperty("SilhouettePass").GetData()
+
+
+def both_passes(name, resolution=None):
+    imgs, passes = {}, {}
+    for separate in ("0", "1"):
+        os.environ["BE_SILHOUETTE_DEPTH_PASS"] = separate
+        Render(view)
+        path = os.path.join(betest.OUTPUT, "fiber_hull_pass_%s_%s_%s.png" % (name, separate, mode))
+        SaveScreenshot(path, view, ImageResolution=resolution or [W, H])
+        imgs[separate] = betest.read_png(path)[::-1]
+        passes[separate] = silhouette_pass()
+    os.environ.pop("BE_SILHOUETTE_DEPTH_PASS")
+    diff = np.abs(imgs["0"] - imgs["1"])
+    report("one draw vs depth pass, " + name, mean_abs_diff=diff.mean(), max_diff=diff.max(),
+           dark_px=float((imgs["0"].max(axis=2) < 50).sum()))
+    betest.check(imgs["0"].std() > 3.0, "%s: blank image" % name)
+    return diff, passes
+
+
+if local:
+    for name, props in [("none", dict(CutawayMode="None")),
+                        ("marker", dict(CutawayMode="Marker", MarkerPosition=top, MarkerRadius=8)),
+                        ("plane", dict(CutawayMode="Plane", PlaneOrigin=center, PlaneNormal=[1, 0, 0]))]:
+        for k, v in props.items():
+            setattr(hd, k, v)
+        diff, passes = both_passes(name)
+        betest.check(passes == {"0": 2, "1": 1}, "%s: silhouette passes %s, want 2 then 1" % (name, passes))
+        betest.check(diff.max() <= 1.0, "%s: one-draw image differs from the depth pass's (max %.0f)"
+                     % (name, diff.max()))
+    # tiled: a screenshot twice the view's size (4 tiles)
+    hd.CutawayMode = "Marker"
+    diff, passes = both_passes("marker_tiled", [2 * W, 2 * H])
+    betest.check(diff.max() <= 1.0 and passes["0"] == 2,
+                 "tiled: one-draw image differs (max %.0f) or pass %s" % (diff.max(), passes))
+    # moved hull, camera moved along
+    hd.Position = shift
+    view.CameraPosition = [a + b for a, b in zip(cam0[0], shift)]
+    view.CameraFocalPoint = [a + b for a, b in zip(cam0[1], shift)]
+    diff, passes = both_passes("moved")
+    betest.check(diff.max() <= 1.0 and passes["0"] == 2,
+                 "moved hull: one-draw image differs (max %.0f) or pass %s" % (diff.max(), passes))
+    hd.Position = [0.0, 0.0, 0.0]
+    view.CameraPosition, view.CameraFocalPoint = cam0
+    # partly transparent (blended route): the depth pass
+    hd.CutawayMode = "ViewCenter"
+    Render(view)
+    betest.check(silhouette_pass() == 1, "view centre (blended): silhouette pass %s, want 1" % silhouette_pass())
+    hd.CutawayMode = "Marker"
+    hd.SilhouetteWidth = 0
+    Render(view)
+    betest.check(silhouette_pass() == 0, "no silhouettes: pass %s, want 0" % silhouette_pass())
+    hd.SilhouetteWidth = 1.5
+hd.CutawayMode = "None"
+
 # --- 9. depth against streamtubes: bundle 0 as Streamtubes shows only through the marker cut ---
 # (pixel checks only, no baseline: the Streamtubes representation has its own tests)
 fd0 = GetDisplayProperties(b0, view)
