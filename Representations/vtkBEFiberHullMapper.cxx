@@ -76,10 +76,12 @@ void vtkBEFiberHullMapper::SetOverlapArrayName(const char* name)
 //------------------------------------------------------------------------------
 bool vtkBEFiberHullMapper::NeedsTranslucency() const
 {
-  if (this->DitheredTransparency)
-  {
-    return false;
-  }
+  return !this->DitheredTransparency && this->HasPartialOpacity();
+}
+
+//------------------------------------------------------------------------------
+bool vtkBEFiberHullMapper::HasPartialOpacity() const
+{
   if (this->IntersectionMarking && this->IntersectionOpacity > 0.0 &&
     this->IntersectionOpacity < 1.0)
   {

@@ -176,6 +176,10 @@ public:
   /// representation then sends the hull to the translucent pass).
   bool NeedsTranslucency() const;
 
+  /// True when the current settings give fragments an opacity between 0 and 1, drawn
+  /// blended or, with DitheredTransparency, dithered.
+  bool HasPartialOpacity() const;
+
   /// True when the current settings can make back faces (the inner wall) partly
   /// transparent too, not only the outer wall (marker and plane cuts with a cutaway
   /// opacity, intersection marking).

@@ -13,7 +13,9 @@
 #include "vtkMatrix3x3.h"
 #include "vtkOpenGLCamera.h"
 #include "vtkOpenGLFramebufferObject.h"
+#include "vtkInformation.h"
 #include "vtkOpenGLQuadHelper.h"
+#include "vtkOpenGLRenderPass.h"
 #include "vtkOpenGLRenderWindow.h"
 #include "vtkOpenGLRenderer.h"
 #include "vtkOpenGLShaderCache.h"
@@ -242,9 +244,19 @@ void vtkBEFiberHullSilhouetteMapper::PrepareFrame(vtkRenderer* ren, vtkActor* se
   // (see RenderDeferred). Not on the blended route: there the silhouettes follow what is
   // seen of the partly transparent fragments too (the depth pass keeps those over half
   // opaque), which the opaque draw leaves out.
+  // Nor where the hull is drawn translucent anyway (its Opacity, its colors), dithered (the
+  // depth pass leaves the dither's holes out), or where a render pass of VTK's (ambient
+  // occlusion, value rendering, hidden-line removal, shadows) or a framebuffer that is not a
+  // plain single-sample 8-bit one takes the opaque pass: the offscreen image reproduces only
+  // a plain draw.
   const char* separate = std::getenv("BE_SILHOUETTE_DEPTH_PASS");
+  vtkInformation* keys = this->HullActor->GetPropertyKeys();
   this->DeferArmed = this->Width > 0.0 && this->Route == 0 && !this->Distributed && ordered &&
-    !(separate && *separate && *separate != '0');
+    !(separate && *separate && *separate != '0') && this->HullActor->GetVisibility() &&
+    !(this->HullMapper->GetDitheredTransparency() && this->HullMapper->HasPartialOpacity()) &&
+    !this->HullActor->HasTranslucentPolygonalGeometry() &&
+    !(keys && keys->Has(vtkOpenGLRenderPass::RenderPasses())) &&
+    PlainFramebuffer(static_cast<vtkOpenGLRenderWindow*>(ren->GetRenderWindow())->GetState());
   const bool force = wants && !blended;
   if ((this->HullActor->GetForceTranslucent() != 0) != force)
   {
@@ -434,6 +446,41 @@ void vtkBEFiberHullSilhouetteMapper::EnsureTarget(vtkOpenGLRenderWindow* win,
 }
 
 //------------------------------------------------------------------------------
+bool vtkBEFiberHullSilhouetteMapper::PlainFramebuffer(vtkOpenGLState* ostate)
+{
+  GLint samples = 0;
+  ostate->vtkglGetIntegerv(GL_SAMPLES, &samples);
+  GLint second = GL_NONE;
+  glGetIntegerv(GL_DRAW_BUFFER1, &second);
+  if (samples > 1 || second != GL_NONE)
+  {
+    return false;
+  }
+  GLint fbo = 0;
+  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &fbo);
+  GLint first = GL_NONE;
+  glGetIntegerv(GL_DRAW_BUFFER0, &first);
+  if (fbo == 0 || first < GL_COLOR_ATTACHMENT0 || first > GL_COLOR_ATTACHMENT15)
+  {
+    return true; // the window's own buffer (8-bit), or no color written at all
+  }
+  GLint type = GL_NONE;
+  glGetFramebufferAttachmentParameteriv(
+    GL_DRAW_FRAMEBUFFER, first, GL_FRAMEBUFFER_ATTACHMENT_OBJECT_TYPE, &type);
+  if (type == GL_NONE)
+  {
+    return true;
+  }
+  GLint red = 0;
+  GLint component = GL_UNSIGNED_NORMALIZED;
+  glGetFramebufferAttachmentParameteriv(
+    GL_DRAW_FRAMEBUFFER, first, GL_FRAMEBUFFER_ATTACHMENT_RED_SIZE, &red);
+  glGetFramebufferAttachmentParameteriv(
+    GL_DRAW_FRAMEBUFFER, first, GL_FRAMEBUFFER_ATTACHMENT_COMPONENT_TYPE, &component);
+  return red <= 8 && component == GL_UNSIGNED_NORMALIZED;
+}
+
+//------------------------------------------------------------------------------
 bool vtkBEFiberHullSilhouetteMapper::RenderDeferred(
   vtkRenderer* ren, vtkActor* act, vtkBEFiberHullMapper* mapper)
 {
@@ -443,6 +490,10 @@ bool vtkBEFiberHullSilhouetteMapper::RenderDeferred(
     return false;
   }
   this->DeferArmed = false;
+  if (act->IsRenderingTranslucentPolygonalGeometry())
+  {
+    return false; // (PrepareFrame saw an opaque hull; not this draw)
+  }
   vtkDataObject* data = mapper->GetInputDataObject(0, 0);
   int w, h;
   if (!data || !TargetSize(ren, w, h))

@@ -33,6 +33,7 @@ class vtkMatrix4x4;
 class vtkOpenGLFramebufferObject;
 class vtkOpenGLQuadHelper;
 class vtkOpenGLRenderWindow;
+class vtkOpenGLState;
 class vtkPVLODActor;
 class vtkTextureObject;
 
@@ -110,14 +111,16 @@ public:
   ///@}
 
   /// The silhouettes without a second hull draw: when PrepareFrame armed it for this frame
-  /// (silhouettes on, hull opaque (not partly transparent), not split across ranks, this
-  /// mapper's actor before the hull's, no selection), the hull mapper hands its opaque draw
-  /// here; the hull is drawn into an offscreen color and depth image of its screen
-  /// rectangle, and one pass over that rectangle writes the hull's pixels (color and depth,
-  /// depth-tested against what is drawn) and the silhouettes found in that depth. Returns
-  /// false (the caller draws as usual) when not armed; disarms. Setting the environment
-  /// variable BE_SILHOUETTE_DEPTH_PASS=1 turns this off (for comparisons): the hull is then
-  /// drawn a second time, into a depth image of its own, as on the other routes.
+  /// (silhouettes on; the hull opaque: no partly transparent fragments, Opacity 1, not
+  /// dithered; not split across ranks; this mapper's actor before the hull's; no selection;
+  /// no VTK render pass such as ambient occlusion on the props; a single-sample 8-bit
+  /// framebuffer), the hull mapper hands its opaque draw here: the hull is drawn, as VTK
+  /// draws it, into an offscreen color and depth image of its screen rectangle, and one pass
+  /// over that rectangle writes the hull's pixels (color and depth, depth-tested against
+  /// what is drawn) and the silhouettes found in that depth. Returns false (the caller draws
+  /// as usual) when not armed; disarms. Setting the environment variable
+  /// BE_SILHOUETTE_DEPTH_PASS=1 turns this off (for comparisons): the hull is then drawn a
+  /// second time, into a depth image of its own, as on the other routes.
   bool RenderDeferred(vtkRenderer* ren, vtkActor* act, vtkBEFiberHullMapper* mapper);
 
   void Render(vtkRenderer* ren, vtkActor* act) override;
@@ -159,6 +162,10 @@ protected:
   /// Whether the hull's look allows the blended route: opaque property and colors, surface
   /// representation, no textures, no separate back-face property.
   bool BlendableLook() const;
+
+  /// Whether the bound draw framebuffer is one the offscreen image can stand in for: single
+  /// sample, one draw buffer, 8-bit normalized color.
+  static bool PlainFramebuffer(vtkOpenGLState* ostate);
 
   /// The viewport's tiled size (w, h); false when empty.
   static bool TargetSize(vtkRenderer* ren, int& w, int& h);

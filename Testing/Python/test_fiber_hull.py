@@ -345,18 +345,22 @@ def silhouette_pass():
 
 def both_passes(name, resolution=None):
     imgs, passes = {}, {}
-    for separate in ("0", "1"):
-        os.environ["BE_SILHOUETTE_DEPTH_PASS"] = separate
-        Render(view)
-        path = os.path.join(betest.OUTPUT, "fiber_hull_pass_%s_%s_%s.png" % (name, separate, mode))
-        SaveScreenshot(path, view, ImageResolution=resolution or [W, H])
-        imgs[separate] = betest.read_png(path)[::-1]
-        passes[separate] = silhouette_pass()
-    os.environ.pop("BE_SILHOUETTE_DEPTH_PASS")
+    try:
+        for separate in ("0", "1"):
+            os.environ["BE_SILHOUETTE_DEPTH_PASS"] = separate
+            Render(view)
+            path = os.path.join(betest.OUTPUT, "fiber_hull_pass_%s_%s_%s.png" % (name, separate, mode))
+            SaveScreenshot(path, view, ImageResolution=resolution or [W, H])
+            imgs[separate] = betest.read_png(path)[::-1]
+            passes[separate] = silhouette_pass()
+    finally:
+        os.environ.pop("BE_SILHOUETTE_DEPTH_PASS", None)
     diff = np.abs(imgs["0"] - imgs["1"])
+    dark = int((imgs["0"].max(axis=2) < 50).sum())
     report("one draw vs depth pass, " + name, mean_abs_diff=diff.mean(), max_diff=diff.max(),
-           dark_px=float((imgs["0"].max(axis=2) < 50).sum()))
+           dark_px=dark, pass_one_draw=passes["0"], pass_depth=passes["1"])
     betest.check(imgs["0"].std() > 3.0, "%s: blank image" % name)
+    betest.check(dark > 300, "%s: too few silhouette pixels (%d)" % (name, dark))
     return diff, passes
 
 
@@ -384,6 +388,32 @@ if local:
                  "moved hull: one-draw image differs (max %.0f) or pass %s" % (diff.max(), passes))
     hd.Position = [0.0, 0.0, 0.0]
     view.CameraPosition, view.CameraFocalPoint = cam0
+    # where the offscreen image cannot stand in for the hull's draw, the depth pass, and the
+    # same image: a translucent hull (Opacity 0.5, depth-peeled), dithered partial opacity
+    # (the dither's holes are no silhouettes), ambient occlusion (VTK's SSAO pass draws the
+    # opaque geometry into buffers of its own)
+    for name, props, undo in [
+            ("opacity", dict(CutawayMode="None", Opacity=0.5), dict(Opacity=1.0)),
+            ("dithered", dict(CutawayMode="ViewCenter", CutawaySmoothness=0.3, DitheredTransparency=1),
+             dict(DitheredTransparency=0, CutawaySmoothness=0.25))]:
+        for k, v in props.items():
+            setattr(hd, k, v)
+        diff, passes = both_passes(name)
+        betest.check(passes == {"0": 1, "1": 1} and diff.max() <= 1.0,
+                     "%s: passes %s (want 1, 1), max difference %.0f" % (name, passes, diff.max()))
+        for k, v in undo.items():
+            setattr(hd, k, v)
+    if hasattr(view, "UseAmbientOcclusion"):
+        hd.CutawayMode = "Marker"
+        view.UseAmbientOcclusion = 1
+        diff, passes = both_passes("ssao")
+        view.UseAmbientOcclusion = 0
+        # (SSAO's own sampling differs a little between two renders: a few pixels by up to 6;
+        # the offscreen draw inside SSAO's pass gave 12k pixels off by up to 164)
+        over = float((diff.max(axis=2) > 20).mean())
+        betest.check(passes == {"0": 1, "1": 1} and diff.mean() < 0.05 and over < 0.001,
+                     "ambient occlusion: passes %s (want 1, 1), mean difference %.3f, %.4f over 20"
+                     % (passes, diff.mean(), over))
     # partly transparent (blended route): the depth pass
     hd.CutawayMode = "ViewCenter"
     Render(view)
