@@ -1,6 +1,7 @@
 #include "vtkBEFiberHullMapper.h"
 
 #include "vtkBEFiberHullMapperHelper.h"
+#include "vtkBEFiberHullSilhouetteMapper.h"
 
 #include "vtkObjectFactory.h"
 #include "vtkOpenGLRenderWindow.h"
@@ -75,10 +76,12 @@ void vtkBEFiberHullMapper::SetOverlapArrayName(const char* name)
 //------------------------------------------------------------------------------
 bool vtkBEFiberHullMapper::NeedsTranslucency() const
 {
-  if (this->DitheredTransparency)
-  {
-    return false;
-  }
+  return !this->DitheredTransparency && this->HasPartialOpacity();
+}
+
+//------------------------------------------------------------------------------
+bool vtkBEFiberHullMapper::HasPartialOpacity() const
+{
   if (this->IntersectionMarking && this->IntersectionOpacity > 0.0 &&
     this->IntersectionOpacity < 1.0)
   {
@@ -136,6 +139,22 @@ void vtkBEFiberHullMapper::ViewCenterCircle(
   center[1] = 0.5 * (vp[1] + vp[3]) * full[1];
   const double shortSide = std::min((vp[2] - vp[0]) * full[0], (vp[3] - vp[1]) * full[1]);
   radius = this->CutawayRadius * shortSide;
+}
+
+//------------------------------------------------------------------------------
+void vtkBEFiberHullMapper::SetSilhouettes(vtkBEFiberHullSilhouetteMapper* s)
+{
+  this->Silhouettes = s;
+}
+
+//------------------------------------------------------------------------------
+void vtkBEFiberHullMapper::Render(vtkRenderer* ren, vtkActor* act)
+{
+  if (this->Silhouettes && this->Silhouettes->RenderDeferred(ren, act, this))
+  {
+    return;
+  }
+  this->Superclass::Render(ren, act);
 }
 
 //------------------------------------------------------------------------------
