@@ -4,6 +4,7 @@
 #include "vtkBEFiberHullSilhouetteMapper.h"
 
 #include "vtkObjectFactory.h"
+#include "vtkTextureObject.h"
 #include "vtkOpenGLRenderWindow.h"
 #include "vtkOpenGLState.h"
 #include "vtkRenderer.h"
@@ -114,7 +115,8 @@ bool vtkBEFiberHullMapper::BackFacesCanBeTranslucent() const
   {
     return true;
   }
-  return (this->CutawayMode == MARKER || this->CutawayMode == PLANE) &&
+  // (with FarWallOnly the view cuts reach back faces too: the folds' inner sides)
+  return (this->CutawayMode == MARKER || this->CutawayMode == PLANE || this->CutsFolds()) &&
     this->CutawayOpacity > 0.0 && this->CutawayOpacity < 1.0;
 }
 
@@ -139,6 +141,18 @@ void vtkBEFiberHullMapper::ViewCenterCircle(
   center[1] = 0.5 * (vp[1] + vp[3]) * full[1];
   const double shortSide = std::min((vp[2] - vp[0]) * full[0], (vp[3] - vp[1]) * full[1]);
   radius = this->CutawayRadius * shortSide;
+}
+
+//------------------------------------------------------------------------------
+void vtkBEFiberHullMapper::SetFarDepth(vtkTextureObject* t)
+{
+  this->FarDepth = t;
+}
+
+//------------------------------------------------------------------------------
+vtkTextureObject* vtkBEFiberHullMapper::GetFarDepth() const
+{
+  return this->FarDepth;
 }
 
 //------------------------------------------------------------------------------
@@ -179,6 +193,7 @@ void vtkBEFiberHullMapper::CopyHullSettings(vtkBEFiberHullMapper* o)
     o->IntersectionColor[0], o->IntersectionColor[1], o->IntersectionColor[2]);
   this->SetIntersectionWidth(o->IntersectionWidth);
   this->SetDitheredTransparency(o->DitheredTransparency);
+  this->SetFarWallOnly(o->FarWallOnly);
 }
 
 //------------------------------------------------------------------------------

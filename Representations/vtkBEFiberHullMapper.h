@@ -36,11 +36,13 @@
 #include "BundleExplorerRepresentationsModule.h" // for export macro
 #include "vtkCompositePolyDataMapper2.h"
 
-#include "vtkWeakPointer.h" // for the silhouette mapper
+#include "vtkSmartPointer.h" // for the far-wall depth
+#include "vtkWeakPointer.h"  // for the silhouette mapper
 
 #include <string> // for std::string
 
 class vtkBEFiberHullSilhouetteMapper;
+class vtkTextureObject;
 
 class BUNDLEEXPLORERREPRESENTATIONS_EXPORT vtkBEFiberHullMapper : public vtkCompositePolyDataMapper2
 {
@@ -180,6 +182,26 @@ public:
   /// blended or, with DitheredTransparency, dithered.
   bool HasPartialOpacity() const;
 
+  ///@{
+  /// The view-centre and view-vector cuts act on the hull's outward-facing wall. With
+  /// FarWallOnly on (default) they act on every wall but the farthest: back faces in front
+  /// of the hull's far wall (the inner sides of folds of the near wall) are cut like the
+  /// outer wall, so only the far wall stays behind the fibers. Needs FarDepth for the frame.
+  void SetFarWallOnly(bool on) { this->FarWallOnly = on; }
+  bool GetFarWallOnly() const { return this->FarWallOnly; }
+  /// Whether this frame's settings cut folds (FarWallOnly with a view-dependent cut).
+  bool CutsFolds() const
+  {
+    return this->FarWallOnly &&
+      (this->CutawayMode == VIEW_CENTER || this->CutawayMode == VIEW_VECTOR);
+  }
+  /// The hull's farthest depth per pixel for this frame (a depth texture of the renderer's
+  /// tiled size, set by the silhouette mapper before the hull draws; null: none, folds are
+  /// not cut). Not a user setting, not copied by CopyHullSettings.
+  void SetFarDepth(vtkTextureObject* t);
+  vtkTextureObject* GetFarDepth() const;
+  ///@}
+
   /// True when the current settings can make back faces (the inner wall) partly
   /// transparent too, not only the outer wall (marker and plane cuts with a cutaway
   /// opacity, intersection marking).
@@ -262,6 +284,8 @@ protected:
   int BufferBuilds = 0;
   vtkTimeStamp OverlapTime;
   vtkWeakPointer<vtkBEFiberHullSilhouetteMapper> Silhouettes;
+  bool FarWallOnly = true;
+  vtkSmartPointer<vtkTextureObject> FarDepth;
 
 private:
   vtkBEFiberHullMapper(const vtkBEFiberHullMapper&) = delete;

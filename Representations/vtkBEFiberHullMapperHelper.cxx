@@ -22,6 +22,7 @@
 #include "vtkShader.h"
 #include "vtkShaderProgram.h"
 #include "vtkSmartPointer.h"
+#include "vtkTextureObject.h"
 
 // GLSL sources, embedded at build time by vtk_encode_string (Shaders/*.glsl).
 #include "vtkBEFiberHullFS.h"
@@ -249,6 +250,32 @@ void vtkBEFiberHullMapperHelper::SetMapperShaderParameters(
   }
   setf("beViewRadius", radius);
   setf("beViewSmooth", p->GetCutawaySmoothness() * radius);
+
+  // the far wall's depth (folds cut too): a texture of the renderer's tiled size, whose
+  // texel for this fragment is gl_FragCoord minus the current viewport's origin
+  vtkTextureObject* far = p->CutsFolds() && !ren->GetSelector() ? p->GetFarDepth() : nullptr;
+  if (far && prog->IsUniformUsed("beFarDepth"))
+  {
+    far->Activate();
+    this->FarActive = far;
+    prog->SetUniformi("beFarDepth", far->GetTextureUnit());
+    int glvp[4];
+    static_cast<vtkOpenGLRenderer*>(ren)->GetState()->vtkglGetIntegerv(GL_VIEWPORT, glvp);
+    float f[2] = { static_cast<float>(-glvp[0]), static_cast<float>(-glvp[1]) };
+    prog->SetUniform2f("beFarOffset", f);
+  }
+  seti("beFarOn", this->FarActive ? 1 : 0);
+}
+
+//------------------------------------------------------------------------------
+void vtkBEFiberHullMapperHelper::RenderPieceFinish(vtkRenderer* ren, vtkActor* act)
+{
+  if (this->FarActive)
+  {
+    this->FarActive->Deactivate();
+    this->FarActive = nullptr;
+  }
+  this->Superclass::RenderPieceFinish(ren, act);
 }
 
 //------------------------------------------------------------------------------

@@ -24,6 +24,7 @@
 #include "vtkSmartPointer.h" // for vtkSmartPointer
 
 class vtkBEFiberHullMapper;
+class vtkTextureObject;
 
 class vtkBEFiberHullMapperHelper : public vtkCompositeMapperHelper2
 {
@@ -51,6 +52,11 @@ protected:
     vtkIdType& voffset, std::vector<unsigned char>& colors, std::vector<float>& norms) override;
 
   vtkBEFiberHullMapper* GetHullParent();
+
+  /// Releases the far-wall depth texture's unit after the draw.
+  void RenderPieceFinish(vtkRenderer* ren, vtkActor* act) override;
+  // the far-wall depth texture activated for this draw, if any
+  vtkTextureObject* FarActive = nullptr;
 
   // Set in BuildBufferObjects: is the overlap attribute uploaded?
   bool UploadOverlap = false;

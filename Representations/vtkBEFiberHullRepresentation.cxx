@@ -254,6 +254,11 @@ void vtkBEFiberHullRepresentation::SetDitheredTransparency(bool on)
   BE_HULL_FORWARD(SetDitheredTransparency(on));
 }
 
+void vtkBEFiberHullRepresentation::SetFarWallOnly(bool on)
+{
+  BE_HULL_FORWARD(SetFarWallOnly(on));
+}
+
 void vtkBEFiberHullRepresentation::SetSilhouetteWidth(double w)
 {
   this->SilhouetteMapper->SetWidth(w);

@@ -54,6 +54,7 @@ public:
   void SetIntersectionColor(double r, double g, double b);
   void SetIntersectionWidth(double w);
   void SetDitheredTransparency(bool on);
+  void SetFarWallOnly(bool on);
   ///@}
 
   ///@{

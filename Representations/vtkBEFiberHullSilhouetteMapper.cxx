@@ -52,6 +52,10 @@ vtkBEFiberHullSilhouetteMapper::vtkBEFiberHullSilhouetteMapper()
     m->SetScalarVisibility(0);
     m->SetAlphaCut(0.5);
   }
+  for (vtkBEFiberHullMapper* m : { this->FarMapper.Get(), this->FarLODMapper.Get() })
+  {
+    m->SetScalarVisibility(0); // (no cutaway: the whole hull)
+  }
   // only depth matters: no lighting work
   this->DepthActor->GetProperty()->SetLighting(false);
 }
@@ -66,6 +70,7 @@ vtkBEFiberHullSilhouetteMapper::~vtkBEFiberHullSilhouetteMapper()
     this->Framebuffer->Delete();
   }
   for (vtkObject* o : { static_cast<vtkObject*>(this->DepthTexture),
+         static_cast<vtkObject*>(this->FarFramebuffer), static_cast<vtkObject*>(this->FarTexture),
          static_cast<vtkObject*>(this->DeferFramebuffer),
          static_cast<vtkObject*>(this->DeferDepth), static_cast<vtkObject*>(this->DeferColor) })
   {
@@ -101,6 +106,16 @@ void vtkBEFiberHullSilhouetteMapper::ReleaseGraphicsResources(vtkWindow* win)
 {
   this->DepthMapper->ReleaseGraphicsResources(win);
   this->DepthLODMapper->ReleaseGraphicsResources(win);
+  this->FarMapper->ReleaseGraphicsResources(win);
+  this->FarLODMapper->ReleaseGraphicsResources(win);
+  if (this->FarFramebuffer)
+  {
+    this->FarFramebuffer->ReleaseGraphicsResources(win);
+  }
+  if (this->FarTexture)
+  {
+    this->FarTexture->ReleaseGraphicsResources(win);
+  }
   if (this->Framebuffer)
   {
     this->Framebuffer->ReleaseGraphicsResources(win);
@@ -240,6 +255,7 @@ void vtkBEFiberHullSilhouetteMapper::PrepareFrame(vtkRenderer* ren, vtkActor* se
   blended = blended && ordered;
   this->Route = !wants ? 0 : (blended ? 1 : 2);
   this->Pass = 0;
+  this->SetFarDepth(nullptr); // (until this frame's far wall is drawn)
   // One hull draw for the hull and its silhouettes where the hull is opaque and whole here
   // (see RenderDeferred). Not on the blended route: there the silhouettes follow what is
   // seen of the partly transparent fragments too (the depth pass keeps those over half
@@ -572,17 +588,119 @@ bool vtkBEFiberHullSilhouetteMapper::RenderDeferred(
 }
 
 //------------------------------------------------------------------------------
+void vtkBEFiberHullSilhouetteMapper::SetFarDepth(vtkTextureObject* t)
+{
+  for (vtkBEFiberHullMapper* m : { this->HullMapper, this->HullLODMapper,
+         this->DepthMapper.Get(), this->DepthLODMapper.Get() })
+  {
+    if (m)
+    {
+      m->SetFarDepth(t);
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkBEFiberHullSilhouetteMapper::RenderFarWall(
+  vtkRenderer* ren, vtkBEFiberHullMapper* source)
+{
+  if (!source->CutsFolds())
+  {
+    return;
+  }
+  const bool lod = source == this->HullLODMapper;
+  vtkBEFiberHullMapper* far = lod ? this->FarLODMapper.Get() : this->FarMapper.Get();
+  vtkDataObject* data = lod ? this->WholeHullLOD : this->WholeHull;
+  if (!data)
+  {
+    data = source->GetInputDataObject(0, 0);
+  }
+  int w, h, x0, y0;
+  if (!data || !TargetSize(ren, w, h))
+  {
+    return;
+  }
+  ren->GetTiledSizeAndOrigin(&w, &h, &x0, &y0);
+  if (far->GetInputDataObject(0, 0) != data)
+  {
+    far->SetInputDataObject(data);
+  }
+  if (far->GetCompositeDataDisplayAttributes() != source->GetCompositeDataDisplayAttributes())
+  {
+    far->SetCompositeDataDisplayAttributes(source->GetCompositeDataDisplayAttributes());
+  }
+  vtkNew<vtkMatrix4x4> placement;
+  this->FollowPlacement(this->DepthActor, placement);
+  vtkOpenGLRenderWindow* win = static_cast<vtkOpenGLRenderWindow*>(ren->GetRenderWindow());
+  vtkOpenGLState* ostate = win->GetState();
+  EnsureTarget(win, this->FarFramebuffer, this->FarTexture, nullptr, w, h);
+  int rect[4] = { x0, y0, w, h };
+  this->ScreenRectangle(ren, data, far, placement, 2.0, rect);
+  {
+    // depth only, the farthest fragment wins (cleared to the near plane)
+    ostate->PushFramebufferBindings();
+    this->FarFramebuffer->Bind();
+    this->FarFramebuffer->DeactivateDrawBuffers();
+    this->FarFramebuffer->DeactivateReadBuffer();
+    vtkOpenGLState::ScopedglViewport viewport(ostate);
+    vtkOpenGLState::ScopedglScissor scissor(ostate);
+    vtkOpenGLState::ScopedglDepthMask depthMask(ostate);
+    vtkOpenGLState::ScopedglColorMask colorMask(ostate);
+    vtkOpenGLState::ScopedglDepthFunc depthFunc(ostate);
+    vtkOpenGLState::ScopedglEnableDisable depthTest(ostate, GL_DEPTH_TEST);
+    vtkOpenGLState::ScopedglEnableDisable blend(ostate, GL_BLEND);
+    vtkOpenGLState::ScopedglEnableDisable scissorTest(ostate, GL_SCISSOR_TEST);
+    ostate->vtkglViewport(0, 0, w, h);
+    // (texture pixels:) the hull's rectangle, for the view-centre cut only the circle's
+    // square: the hull's shader reads the far depth only where a cut reaches
+    int box[4] = { rect[0] - x0, rect[1] - y0, rect[0] - x0 + rect[2], rect[1] - y0 + rect[3] };
+    if (source->GetCutawayMode() == vtkBEFiberHullMapper::VIEW_CENTER)
+    {
+      double center[2];
+      double radius;
+      double offset[2];
+      source->ViewCenterCircle(ren, center, radius, offset);
+      const double r = radius * (1.0 + source->GetCutawaySmoothness()) + 2.0;
+      for (int k = 0; k < 2; ++k)
+      {
+        const double c = center[k] - offset[k];
+        box[k] = std::max(box[k], static_cast<int>(std::floor(c - r)));
+        box[k + 2] = std::min(box[k + 2], static_cast<int>(std::ceil(c + r)));
+      }
+    }
+    ostate->vtkglEnable(GL_SCISSOR_TEST);
+    ostate->vtkglScissor(box[0], box[1], std::max(0, box[2] - box[0]), std::max(0, box[3] - box[1]));
+    ostate->vtkglDepthMask(GL_TRUE);
+    ostate->vtkglColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    ostate->vtkglEnable(GL_DEPTH_TEST);
+    ostate->vtkglDepthFunc(GL_GREATER);
+    ostate->vtkglDisable(GL_BLEND);
+    ostate->vtkglClearDepth(0.0);
+    ostate->vtkglClear(GL_DEPTH_BUFFER_BIT);
+    ostate->vtkglClearDepth(1.0);
+    far->Render(ren, this->DepthActor);
+    ostate->PopFramebufferBindings();
+  }
+  this->SetFarDepth(this->FarTexture);
+}
+
+//------------------------------------------------------------------------------
 void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUsed(act))
 {
-  if (this->DeferArmed || ren->GetSelector() || this->Width <= 0.0 || !this->HullActor ||
-    !this->HullMapper || !this->HullActor->GetVisibility())
+  if (ren->GetSelector() || !this->HullActor || !this->HullMapper ||
+    !this->HullActor->GetVisibility())
   {
-    return; // (armed: the hull's own draw brings the silhouettes along)
+    return;
   }
   vtkBEFiberHullMapper* source = this->SelectHullMapper();
   if (!source)
   {
     return;
+  }
+  this->RenderFarWall(ren, source);
+  if (this->DeferArmed || this->Width <= 0.0)
+  {
+    return; // (armed: the hull's own draw brings the silhouettes along)
   }
   const bool lod = source == this->HullLODMapper;
   vtkBEFiberHullMapper* depth = lod ? this->DepthLODMapper.Get() : this->DepthMapper.Get();

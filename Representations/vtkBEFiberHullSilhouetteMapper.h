@@ -150,6 +150,9 @@ protected:
   vtkNew<vtkBEFiberHullMapper> DepthMapper;
   vtkNew<vtkBEFiberHullMapper> DepthLODMapper;
   vtkNew<vtkActor> DepthActor;
+  // and with these, farthest first, into the far-wall depth texture (view cuts on folds)
+  vtkNew<vtkBEFiberHullMapper> FarMapper;
+  vtkNew<vtkBEFiberHullMapper> FarLODMapper;
   // draws the blended route's translucent fragments with the hull actor's look
   vtkNew<vtkActor> BlendActor;
 
@@ -180,8 +183,17 @@ protected:
   bool EdgePass(vtkRenderer* ren, vtkTextureObject* depth, vtkTextureObject* color,
     const int rect[4]);
 
+  /// For hulls whose view cut opens folds too (vtkBEFiberHullMapper::CutsFolds): draws the
+  /// hull's farthest depth into FarTexture and hands it to the hull's mappers for this frame.
+  void RenderFarWall(vtkRenderer* ren, vtkBEFiberHullMapper* source);
+
+  /// The four hull mappers that draw with this frame's far-wall depth.
+  void SetFarDepth(vtkTextureObject* t);
+
   vtkOpenGLFramebufferObject* Framebuffer = nullptr;
   vtkTextureObject* DepthTexture = nullptr; // the framebuffer's only attachment
+  vtkOpenGLFramebufferObject* FarFramebuffer = nullptr;
+  vtkTextureObject* FarTexture = nullptr;
   // the deferred draw's target: the hull's color and depth
   vtkOpenGLFramebufferObject* DeferFramebuffer = nullptr;
   vtkTextureObject* DeferDepth = nullptr;

@@ -369,6 +369,18 @@
         </Documentation>
       </IntVectorProperty>
 
+      <IntVectorProperty name="FarWallOnly" command="SetFarWallOnly"
+                         number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          For the ViewCenter and ViewVector cutaways: on (default), they open every wall of
+          the hull in front of its far wall, so that only the far wall stays behind the fibers,
+          also where the near wall folds (bumpy hulls of real tractograms showed the inner
+          sides of such folds as dark specks inside the cut). Costs one more depth-only draw
+          of the hull per frame. Off: they open the outward-facing wall only.
+        </Documentation>
+      </IntVectorProperty>
+
       <IntVectorProperty name="AlwaysDepthPeel" command="SetAlwaysDepthPeel"
                          number_of_elements="1" default_values="0">
         <BooleanDomain name="bool" />
@@ -513,6 +525,7 @@
             <Property name="CutawayMode" />
             <Property name="CutawayOpacity" />
             <Property name="DitheredTransparency" />
+            <Property name="FarWallOnly" panel_visibility="advanced" />
             <Property name="AlwaysDepthPeel" panel_visibility="advanced" />
             <Property name="SilhouetteWidth" />
             <Property name="SilhouetteColor" />

@@ -24,6 +24,9 @@ uniform float beCutOpacity;
 uniform float beAlphaCut;       // drop fragments fainter than this (silhouette depth pass)
 uniform int beDither;           // screen-door instead of blended partial opacity
 uniform int beLayer;            // 0 every fragment, 1 only opaque ones, 2 only translucent ones
+uniform int beFarOn;            // cut folds: only the far wall is spared by the view cuts
+uniform sampler2D beFarDepth;   // the hull's farthest depth per pixel
+uniform vec2 beFarOffset;       // gl_FragCoord.xy + offset = its texel
 const float beBayer[16] = float[16](0.0, 8.0, 2.0, 10.0, 12.0, 4.0, 14.0, 6.0,
                                     3.0, 11.0, 1.0, 9.0, 15.0, 7.0, 13.0, 5.0);
 uniform int beParallel;
@@ -58,16 +61,30 @@ uniform float beOverlapWidth;   // pixels
   // beKeep: 1 where the hull stays, 0 where a cutaway removes it; beEdge: 1 on an outline
   float beKeep = 1.0;
   int beEdge = 0;
+  // the wall the view cuts act on: the outer (front-facing) wall, and with beFarOn every
+  // back face in front of the far wall too (the inner sides of the near wall's folds). Those
+  // are cut where the cut passes half opacity, not faded: they lie behind the outer wall's
+  // fade, and the blended route can then draw the outer wall alone.
+  bool beCutWall = gl_FrontFacing;
+  if (beFarOn != 0 && !gl_FrontFacing && (beMode == 2 || beMode == 3))
+  {
+    ivec2 q = clamp(ivec2(gl_FragCoord.xy + beFarOffset), ivec2(0), textureSize(beFarDepth, 0) - 1);
+    beCutWall = gl_FragCoord.z < texelFetch(beFarDepth, q, 0).r - 1e-5;
+  }
   if (beMode == 1)
   {
     beKeep = distance(beVertexVC.xyz, beMarkerVC) < beMarkerRadius ? 0.0 : 1.0;
   }
-  else if (beMode == 2 && gl_FrontFacing)
+  else if (beMode == 2 && beCutWall)
   {
     // only the wall facing the viewer: the far wall stays, seen from inside through the cut
     float r = length(gl_FragCoord.xy + beFragOffset - beViewCenter);
     beKeep = beViewSmooth > 0.0 ? smoothstep(beViewRadius, beViewRadius + beViewSmooth, r)
                                 : step(beViewRadius, r);
+    if (!gl_FrontFacing)
+    {
+      beKeep = step(0.5, beKeep); // (folds: cut or kept, never partly, see beCutWall)
+    }
   }
   else if (beMode == 4)
   {
@@ -101,7 +118,7 @@ uniform float beOverlapWidth;   // pixels
   // then which fragments this draw keeps, so a dropped fragment costs no shading
   if (beEdge == 0)
   {
-    if (beMode == 3 && gl_FrontFacing)
+    if (beMode == 3 && beCutWall)
     {
       // the outer side of the hull only (normals point outward): the inner wall seen through
       // the see-through part stays opaque
@@ -114,6 +131,10 @@ uniform float beOverlapWidth;   // pixels
       float facing = abs(dot(beN, beV));
       float lo = max(beFacing - beFacingSmooth, 0.0);
       float cut = beFacing > lo ? smoothstep(lo, beFacing, facing) : step(beFacing, facing);
+      if (!gl_FrontFacing)
+      {
+        cut = step(0.5, cut); // (folds: cut or kept, never partly, see beCutWall)
+      }
       beAlpha *= mix(1.0, beCutOpacity, cut);
       // as in the other cuts, what is cut away completely leaves no fragment (no layer for
       // depth peeling to peel)

@@ -8,7 +8,8 @@ Scene: the phantom (--fibers fibers), the hull of bundle 0 with its Overlap agai
 both bundles as lines; window --size (default 1024 x 1024, the paper's resolution).
 Configurations: Surface; Fiber Hull without silhouettes; Fiber Hull with silhouettes (1.5 px)
 (for the uncut and the marker-cut hull also with the silhouettes' own hull depth pass,
-BE_SILHOUETTE_DEPTH_PASS=1, instead of the hull's own draw) and each cutaway mode (the partly transparent ones take the blended route: the hull is the
+BE_SILHOUETTE_DEPTH_PASS=1, instead of the hull's own draw) and each cutaway mode (the
+view-centre and view-vector cuts also with FarWallOnly off: no far-wall depth pass) (the partly transparent ones take the blended route: the hull is the
 only translucent object), the translucent ones also with DitheredTransparency and two with
 AlwaysDepthPeel (ParaView's depth peeling); translucent Surface for scale (what depth
 peeling costs ParaView's own representation); the ratio to Surface is printed for each.
@@ -69,6 +70,10 @@ configs = [
                                     separate=1)),
     ("ViewCenter", dict(rep="Fiber Hull", SilhouetteWidth=1.5, CutawayMode="ViewCenter")),
     ("ViewVector", dict(rep="Fiber Hull", SilhouetteWidth=1.5, CutawayMode="ViewVector")),
+    ("ViewCenter, FarWallOnly off", dict(rep="Fiber Hull", SilhouetteWidth=1.5, CutawayMode="ViewCenter",
+                                         FarWallOnly=0)),
+    ("ViewVector, FarWallOnly off", dict(rep="Fiber Hull", SilhouetteWidth=1.5, CutawayMode="ViewVector",
+                                         FarWallOnly=0)),
     ("Plane", dict(rep="Fiber Hull", SilhouetteWidth=1.5, CutawayMode="Plane", PlaneOrigin=center)),
     ("Plane + intersection marking", dict(rep="Fiber Hull", SilhouetteWidth=1.5, CutawayMode="Plane",
                                           PlaneOrigin=center, IntersectionMarking=1)),
@@ -95,8 +100,9 @@ def apply(cfg):
     if cfg["rep"] == "Fiber Hull":
         hd.DitheredTransparency = cfg.get("DitheredTransparency", 0)
         hd.AlwaysDepthPeel = cfg.get("AlwaysDepthPeel", 0)
+        hd.FarWallOnly = cfg.get("FarWallOnly", 1)
     for k, v in cfg.items():
-        if k not in ("rep", "Opacity", "DitheredTransparency", "AlwaysDepthPeel", "separate"):
+        if k not in ("rep", "Opacity", "DitheredTransparency", "AlwaysDepthPeel", "FarWallOnly", "separate"):
             setattr(hd, k, v)
     if "IntersectionMarking" not in cfg and cfg["rep"] == "Fiber Hull":
         hd.IntersectionMarking = 0

@@ -525,6 +525,67 @@ if mode == "builtin":
     betest.check(len(executions) == 0, "moving a cutaway re-executed %d filters" % len(executions))
     betest.check(changed == 4, "moving the marker did not change the image every time")
 
+# --- 10. folds: the view cuts spare only the far wall (FarWallOnly) ---------------------------
+# Two spheres one behind the other along the view direction, one surface: a fold in its
+# simplest form. Colored by elevation along the view (near sphere blue, far one red). At the
+# view centre the outer wall of both is cut; the near sphere's inner wall lies in front of the
+# far wall: with FarWallOnly (default) it is cut too and the far sphere's inner wall shows
+# (red); with FarWallOnly off the near sphere's inner wall stays (blue). For the view-centre
+# cut, hard-edged (opaque route, one hull draw) and soft (blended route), and the view-vector
+# cut.
+fold_view = CreateRenderView()
+fold_view.ViewSize = [W, H]
+fold_view.OrientationAxesVisibility = 0
+fold_view.Background = [1, 1, 1]
+if hasattr(fold_view, "UseColorPaletteForBackground"):
+    fold_view.UseColorPaletteForBackground = 0
+spheres = AppendGeometry(Input=[Sphere(Center=[0, 0, 0], Radius=1.0, ThetaResolution=48, PhiResolution=48),
+                                Sphere(Center=[0, 4, 0], Radius=1.6, ThetaResolution=48, PhiResolution=48)])
+fold = Elevation(Input=spheres, LowPoint=[0, -1, 0], HighPoint=[0, 5.6, 0])
+sd = Show(fold, fold_view)
+sd.SetRepresentationType("Fiber Hull")
+ColorBy(sd, ("POINTS", "Elevation"))
+lut = GetColorTransferFunction("Elevation")
+lut.ColorSpace = "RGB"
+lut.RGBPoints = [0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 0.0, 0.0]
+sd.SilhouetteWidth = 1.5
+fold_view.CameraPosition = [0, -12, 0]
+fold_view.CameraFocalPoint = [0, 4, 0]
+fold_view.CameraViewUp = [0, 0, 1]
+fold_view.CameraViewAngle = 30
+
+
+def fold_centre(name, **props):
+    for k, v in props.items():
+        setattr(sd, k, v)
+    Render(fold_view)
+    path = os.path.join(betest.OUTPUT, "fiber_hull_fold_%s_%s.png" % (name, mode))
+    SaveScreenshot(path, fold_view, ImageResolution=[W, H])
+    img = betest.read_png(path)[::-1].astype(float)
+    patch = img[H // 2 - 3:H // 2 + 4, W // 2 - 3:W // 2 + 4].reshape(-1, img.shape[2])[:, :3].mean(axis=0)
+    return patch, img
+
+
+for name, props, want in [
+        ("viewcenter_hard", dict(CutawayMode="ViewCenter", CutawayRadius=0.1, CutawaySmoothness=0.0), (0, 2)),
+        ("viewcenter_soft", dict(CutawayMode="ViewCenter", CutawayRadius=0.1, CutawaySmoothness=0.3), (1, 1)),
+        ("viewvector", dict(CutawayMode="ViewVector", FacingThreshold=0.6, CutawaySmoothness=0.2), (1, 1))]:
+    far, img_far = fold_centre(name + "_far", FarWallOnly=1, **props)
+    if local:  # (route, silhouette pass) of the rendering process
+        sd.UpdatePropertyInformation()
+        got = (sd.GetProperty("TranslucencyRoute").GetData(), sd.GetProperty("SilhouettePass").GetData())
+        betest.check(got == want, "fold, %s: route and silhouette pass %s, want %s" % (name, got, want))
+    near, _ = fold_centre(name + "_near", FarWallOnly=0, **props)
+    report("fold, " + name, far_r=far[0], far_b=far[2], near_r=near[0], near_b=near[2])
+    betest.check(far[0] > far[2] + 30, "%s: FarWallOnly should show the far sphere's wall (red) at the "
+                 "centre, got %s" % (name, far.round()))
+    betest.check(near[2] > near[0] + 30, "%s: FarWallOnly off should show the near sphere's inner wall "
+                 "(blue) at the centre, got %s" % (name, near.round()))
+    betest.check(img_far.std() > 3.0, "%s: blank image" % name)
+sd.FarWallOnly = 1
+Delete(fold_view)
+del fold_view
+
 # Views first, then the pipeline, so nothing outlives the session (an IO-library array that
 # lived into static destruction crashed pvpython at exit).
 for v in list(GetViews()):
