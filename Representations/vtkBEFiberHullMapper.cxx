@@ -115,8 +115,7 @@ bool vtkBEFiberHullMapper::BackFacesCanBeTranslucent() const
   {
     return true;
   }
-  // (with FarWallOnly the view cuts reach back faces too: the folds' inner sides)
-  return (this->CutawayMode == MARKER || this->CutawayMode == PLANE || this->CutsFolds()) &&
+  return (this->CutawayMode == MARKER || this->CutawayMode == PLANE) &&
     this->CutawayOpacity > 0.0 && this->CutawayOpacity < 1.0;
 }
 

@@ -253,18 +253,39 @@ void vtkBEFiberHullMapperHelper::SetMapperShaderParameters(
 
   // the far wall's depth (folds cut too): a texture of the renderer's tiled size, whose
   // texel for this fragment is gl_FragCoord minus the current viewport's origin
+  // (not in use, the sampler still gets a unit of its own, with a 1x1 texture: left at unit
+  // 0 it could name a texture this very draw renders into, or clash with a sampler of
+  // another type there)
   vtkTextureObject* far = p->CutsFolds() && !ren->GetSelector() ? p->GetFarDepth() : nullptr;
-  if (far && prog->IsUniformUsed("beFarDepth"))
+  if (prog->IsUniformUsed("beFarDepth"))
   {
-    far->Activate();
-    this->FarActive = far;
-    prog->SetUniformi("beFarDepth", far->GetTextureUnit());
+    vtkTextureObject* bound = far;
+    if (!bound)
+    {
+      auto* win = static_cast<vtkOpenGLRenderWindow*>(ren->GetRenderWindow());
+      if (this->FarUnused->GetContext() != win || !this->FarUnused->GetHandle())
+      {
+        this->FarUnused->SetContext(win);
+        this->FarUnused->AllocateDepth(1, 1, vtkTextureObject::Float32);
+      }
+      bound = this->FarUnused;
+    }
+    bound->Activate();
+    this->FarActive = bound;
+    prog->SetUniformi("beFarDepth", bound->GetTextureUnit());
     int glvp[4];
     static_cast<vtkOpenGLRenderer*>(ren)->GetState()->vtkglGetIntegerv(GL_VIEWPORT, glvp);
     float f[2] = { static_cast<float>(-glvp[0]), static_cast<float>(-glvp[1]) };
     prog->SetUniform2f("beFarOffset", f);
   }
-  seti("beFarOn", this->FarActive ? 1 : 0);
+  seti("beFarOn", far && this->FarActive == far ? 1 : 0);
+}
+
+//------------------------------------------------------------------------------
+void vtkBEFiberHullMapperHelper::ReleaseGraphicsResources(vtkWindow* win)
+{
+  this->FarUnused->ReleaseGraphicsResources(win);
+  this->Superclass::ReleaseGraphicsResources(win);
 }
 
 //------------------------------------------------------------------------------

@@ -12,6 +12,8 @@
 #define vtkBEFiberHullMapperHelper_h
 
 // vtkCompositeMapperHelper2.h uses these without including them.
+#include "vtkNew.h"           // for vtkNew
+#include "vtkTextureObject.h" // for vtkNew<vtkTextureObject>
 #include "vtkHardwareSelector.h"
 #include "vtkOpenGLCellToVTKCellMap.h"
 // clang-format off
@@ -55,8 +57,15 @@ protected:
 
   /// Releases the far-wall depth texture's unit after the draw.
   void RenderPieceFinish(vtkRenderer* ren, vtkActor* act) override;
+
+public:
+  void ReleaseGraphicsResources(vtkWindow* win) override;
+
+protected:
   // the far-wall depth texture activated for this draw, if any
   vtkTextureObject* FarActive = nullptr;
+  // bound to the far-depth sampler when no far depth is used
+  vtkNew<vtkTextureObject> FarUnused;
 
   // Set in BuildBufferObjects: is the overlap attribute uploaded?
   bool UploadOverlap = false;

@@ -252,6 +252,7 @@ void vtkBEFiberHullSilhouetteMapper::PrepareFrame(vtkRenderer* ren, vtkActor* se
     }
   }
   const bool ordered = selfIndex >= 0 && hullIndex > selfIndex;
+  this->Ordered = ordered;
   blended = blended && ordered;
   this->Route = !wants ? 0 : (blended ? 1 : 2);
   this->Pass = 0;
@@ -604,13 +605,15 @@ void vtkBEFiberHullSilhouetteMapper::SetFarDepth(vtkTextureObject* t)
 void vtkBEFiberHullSilhouetteMapper::RenderFarWall(
   vtkRenderer* ren, vtkBEFiberHullMapper* source)
 {
-  if (!source->CutsFolds())
+  if (!source->CutsFolds() || !this->Ordered)
   {
-    return;
+    return; // (after the hull's actor it would come a frame late)
   }
   const bool lod = source == this->HullLODMapper;
   vtkBEFiberHullMapper* far = lod ? this->FarLODMapper.Get() : this->FarMapper.Get();
-  vtkDataObject* data = lod ? this->WholeHullLOD : this->WholeHull;
+  // (the whole hull only where this rank has a piece: the block display attributes are the
+  // source's, keyed by its own blocks)
+  vtkDataObject* data = !this->Distributed ? nullptr : (lod ? this->WholeHullLOD : this->WholeHull);
   if (!data)
   {
     data = source->GetInputDataObject(0, 0);
@@ -629,6 +632,11 @@ void vtkBEFiberHullSilhouetteMapper::RenderFarWall(
   {
     far->SetCompositeDataDisplayAttributes(source->GetCompositeDataDisplayAttributes());
   }
+  // the raw depth, as the hull's shader compares it (gl_FragCoord.z): no coincident-topology
+  // offset (VTK adds the global one to the mapper's relative one)
+  double factor, units;
+  vtkMapper::GetResolveCoincidentTopologyPolygonOffsetParameters(factor, units);
+  far->SetRelativeCoincidentTopologyPolygonOffsetParameters(-factor, -units);
   vtkNew<vtkMatrix4x4> placement;
   this->FollowPlacement(this->DepthActor, placement);
   vtkOpenGLRenderWindow* win = static_cast<vtkOpenGLRenderWindow*>(ren->GetRenderWindow());
@@ -704,7 +712,7 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
   }
   const bool lod = source == this->HullLODMapper;
   vtkBEFiberHullMapper* depth = lod ? this->DepthLODMapper.Get() : this->DepthMapper.Get();
-  vtkDataObject* data = lod ? this->WholeHullLOD : this->WholeHull;
+  vtkDataObject* data = !this->Distributed ? nullptr : (lod ? this->WholeHullLOD : this->WholeHull);
   if (!data)
   {
     data = source->GetInputDataObject(0, 0);

@@ -200,6 +200,7 @@ protected:
   vtkTextureObject* DeferColor = nullptr;
   std::unique_ptr<vtkOpenGLQuadHelper> Quad;
   bool DeferArmed = false;
+  bool Ordered = false; // this mapper's actor renders before the hull's
   int Pass = 0;
 
   double Width = 1.5;

@@ -63,8 +63,10 @@ uniform float beOverlapWidth;   // pixels
   int beEdge = 0;
   // the wall the view cuts act on: the outer (front-facing) wall, and with beFarOn every
   // back face in front of the far wall too (the inner sides of the near wall's folds). Those
-  // are cut where the cut passes half opacity, not faded: they lie behind the outer wall's
-  // fade, and the blended route can then draw the outer wall alone.
+  // are removed where the cut passes half opacity, neither faded nor drawn with
+  // CutawayOpacity: they lie behind the outer wall's fade, and the blended route then still
+  // draws the outer wall alone. (The far depth's texels outside the hull's, or the view
+  // circle's, square are stale; nothing there is cut.)
   bool beCutWall = gl_FrontFacing;
   if (beFarOn != 0 && !gl_FrontFacing && (beMode == 2 || beMode == 3))
   {
@@ -83,7 +85,7 @@ uniform float beOverlapWidth;   // pixels
                                 : step(beViewRadius, r);
     if (!gl_FrontFacing)
     {
-      beKeep = step(0.5, beKeep); // (folds: cut or kept, never partly, see beCutWall)
+      beKeep = step(0.5, beKeep); // (folds: removed or kept, never partly, see beCutWall)
     }
   }
   else if (beMode == 4)
@@ -94,7 +96,8 @@ uniform float beOverlapWidth;   // pixels
       beEdge = 1;
     }
   }
-  float beAlpha = mix(beCutOpacity, 1.0, beKeep);
+  // (a fold's inner side is removed outright, whatever CutawayOpacity: see beCutWall)
+  float beAlpha = mix(gl_FrontFacing ? beCutOpacity : 0.0, 1.0, beKeep);
 #ifdef BE_OVERLAP
   if (beMarkOverlap != 0 && beOverlapV < 1e19)
   {
@@ -133,9 +136,9 @@ uniform float beOverlapWidth;   // pixels
       float cut = beFacing > lo ? smoothstep(lo, beFacing, facing) : step(beFacing, facing);
       if (!gl_FrontFacing)
       {
-        cut = step(0.5, cut); // (folds: cut or kept, never partly, see beCutWall)
+        cut = step(0.5, cut); // (folds: removed or kept, never partly, see beCutWall)
       }
-      beAlpha *= mix(1.0, beCutOpacity, cut);
+      beAlpha *= mix(1.0, gl_FrontFacing ? beCutOpacity : 0.0, cut);
       // as in the other cuts, what is cut away completely leaves no fragment (no layer for
       // depth peeling to peel)
       if (beAlpha <= 0.0 || beAlpha < beAlphaCut)

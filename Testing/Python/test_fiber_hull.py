@@ -555,27 +555,37 @@ fold_view.CameraViewUp = [0, 0, 1]
 fold_view.CameraViewAngle = 30
 
 
-def fold_centre(name, **props):
+def fold_centre(name, scale=1, **props):
     for k, v in props.items():
         setattr(sd, k, v)
     Render(fold_view)
     path = os.path.join(betest.OUTPUT, "fiber_hull_fold_%s_%s.png" % (name, mode))
-    SaveScreenshot(path, fold_view, ImageResolution=[W, H])
+    SaveScreenshot(path, fold_view, ImageResolution=[scale * W, scale * H])
     img = betest.read_png(path)[::-1].astype(float)
-    patch = img[H // 2 - 3:H // 2 + 4, W // 2 - 3:W // 2 + 4].reshape(-1, img.shape[2])[:, :3].mean(axis=0)
+    cy, cx = scale * H // 2, scale * W // 2
+    patch = img[cy - 3:cy + 4, cx - 3:cx + 4].reshape(-1, img.shape[2])[:, :3].mean(axis=0)
     return patch, img
 
 
-for name, props, want in [
-        ("viewcenter_hard", dict(CutawayMode="ViewCenter", CutawayRadius=0.1, CutawaySmoothness=0.0), (0, 2)),
-        ("viewcenter_soft", dict(CutawayMode="ViewCenter", CutawayRadius=0.1, CutawaySmoothness=0.3), (1, 1)),
-        ("viewvector", dict(CutawayMode="ViewVector", FacingThreshold=0.6, CutawaySmoothness=0.2), (1, 1))]:
-    far, img_far = fold_centre(name + "_far", FarWallOnly=1, **props)
+# (also in a screenshot twice the view's size, rendered in 4 tiles; with a faint cut, whose
+# CutawayOpacity the folds do not take; and depth-peeled)
+hard = dict(CutawayMode="ViewCenter", CutawayRadius=0.1, CutawaySmoothness=0.0)
+soft = dict(CutawayMode="ViewCenter", CutawayRadius=0.1, CutawaySmoothness=0.3)
+for name, props, want, scale in [
+        ("viewcenter_hard", hard, (0, 2), 1),
+        ("viewcenter_hard_tiled", hard, (0, 2), 2),
+        ("viewcenter_soft", soft, (1, 1), 1),
+        ("viewcenter_faint", dict(hard, CutawayOpacity=0.3), (1, 1), 1),
+        ("viewcenter_peeled", dict(soft, AlwaysDepthPeel=1), (2, 1), 1),
+        ("viewvector", dict(CutawayMode="ViewVector", FacingThreshold=0.6, CutawaySmoothness=0.2), (1, 1), 1)]:
+    far, img_far = fold_centre(name + "_far", scale, FarWallOnly=1, **props)
     if local:  # (route, silhouette pass) of the rendering process
         sd.UpdatePropertyInformation()
         got = (sd.GetProperty("TranslucencyRoute").GetData(), sd.GetProperty("SilhouettePass").GetData())
         betest.check(got == want, "fold, %s: route and silhouette pass %s, want %s" % (name, got, want))
-    near, _ = fold_centre(name + "_near", FarWallOnly=0, **props)
+    near, _ = fold_centre(name + "_near", scale, FarWallOnly=0, **props)
+    sd.CutawayOpacity = 0.0
+    sd.AlwaysDepthPeel = 0
     report("fold, " + name, far_r=far[0], far_b=far[2], near_r=near[0], near_b=near[2])
     betest.check(far[0] > far[2] + 30, "%s: FarWallOnly should show the far sphere's wall (red) at the "
                  "centre, got %s" % (name, far.round()))
