@@ -43,6 +43,38 @@
 //------------------------------------------------------------------------------
 vtkStandardNewMacro(vtkBEFiberHullSilhouetteMapper);
 
+namespace
+{
+// With BE_SILHOUETTE_TIMING set, each pass is timed between glFinish() calls and printed
+// (what the passes cost; it stalls the pipeline, so not for frame-time benchmarks).
+bool SilhouetteTiming()
+{
+  static const bool on = std::getenv("BE_SILHOUETTE_TIMING") != nullptr;
+  return on;
+}
+
+std::chrono::steady_clock::time_point Mark(bool finish)
+{
+  if (finish)
+  {
+    glFinish();
+  }
+  return std::chrono::steady_clock::now();
+}
+}
+
+//------------------------------------------------------------------------------
+void vtkBEFiberHullSilhouetteMapper::GrownBox(const int rect[4], int x0, int y0, int w, int h,
+  int& bx0, int& by0, int& bx1, int& by1) const
+{
+  // the edge pass reads the depth up to the line width (plus a pixel) beyond the rectangle
+  const int grow = static_cast<int>(std::ceil(this->Width)) + 1;
+  bx0 = std::max(0, rect[0] - x0 - grow);
+  by0 = std::max(0, rect[1] - y0 - grow);
+  bx1 = std::min(w, rect[0] - x0 + rect[2] + grow);
+  by1 = std::min(h, rect[1] - y0 + rect[3] + grow);
+}
+
 //------------------------------------------------------------------------------
 vtkBEFiberHullSilhouetteMapper::vtkBEFiberHullSilhouetteMapper()
 {
@@ -326,7 +358,7 @@ bool vtkBEFiberHullSilhouetteMapper::RenderBlended(vtkRenderer* ren)
   vtkNew<vtkMatrix4x4> placement;
   this->FollowPlacement(actor, placement);
   vtkProperty* prop = this->HullActor->GetProperty();
-  static const bool timing = std::getenv("BE_SILHOUETTE_TIMING") != nullptr;
+  const bool timing = SilhouetteTiming();
   if (timing)
   {
     glFinish();
@@ -521,15 +553,8 @@ bool vtkBEFiberHullSilhouetteMapper::RenderDeferred(
   vtkOpenGLState* ostate = win->GetState();
   EnsureTarget(win, this->DeferFramebuffer, this->DeferDepth, &this->DeferColor, w, h);
 
-  static const bool timing = std::getenv("BE_SILHOUETTE_TIMING") != nullptr;
-  auto mark = [](bool on) {
-    if (on)
-    {
-      glFinish();
-    }
-    return std::chrono::steady_clock::now();
-  };
-  const auto t0 = mark(timing);
+  const bool timing = SilhouetteTiming();
+  const auto t0 = Mark(timing);
 
   // The hull's pixel rectangle; the edge pass reads the depth up to the line width (plus a
   // pixel) beyond it, so the hull's image is cleared and drawn that much larger.
@@ -539,11 +564,8 @@ bool vtkBEFiberHullSilhouetteMapper::RenderDeferred(
   this->HullActor->GetMatrix(placement);
   int rect[4] = { x0, y0, w, h };
   this->ScreenRectangle(ren, data, mapper, placement, this->Width + 2.0, rect);
-  const int grow = static_cast<int>(std::ceil(this->Width)) + 1;
-  const int dx0 = std::max(0, rect[0] - x0 - grow);
-  const int dy0 = std::max(0, rect[1] - y0 - grow);
-  const int dx1 = std::min(w, rect[0] - x0 + rect[2] + grow);
-  const int dy1 = std::min(h, rect[1] - y0 + rect[3] + grow);
+  int dx0, dy0, dx1, dy1;
+  this->GrownBox(rect, x0, y0, w, h, dx0, dy0, dx1, dy1);
   {
     // the hull's opaque draw, exactly as VTK would do it into the window (same actor, same
     // state: blending, face culling), only into the offscreen image
@@ -571,12 +593,12 @@ bool vtkBEFiberHullSilhouetteMapper::RenderDeferred(
     mapper->RenderDirect(ren, act);
     ostate->PopFramebufferBindings();
   }
-  const auto t1 = mark(timing);
+  const auto t1 = Mark(timing);
   const bool ok = this->EdgePass(ren, this->DeferDepth, this->DeferColor, rect);
   this->Pass = ok ? 2 : 0;
   if (timing)
   {
-    const auto t2 = mark(true);
+    const auto t2 = Mark(true);
     std::fprintf(stderr, "[beSilhouette] hull draw %.3f ms, composite and edge pass %.3f ms\n",
       std::chrono::duration<double, std::milli>(t1 - t0).count(),
       std::chrono::duration<double, std::milli>(t2 - t1).count());
@@ -599,6 +621,44 @@ void vtkBEFiberHullSilhouetteMapper::SetFarDepth(vtkTextureObject* t)
       m->SetFarDepth(t);
     }
   }
+}
+
+//------------------------------------------------------------------------------
+void vtkBEFiberHullSilhouetteMapper::DepthOnlyPass(vtkRenderer* ren,
+  vtkOpenGLFramebufferObject* fbo, int w, int h, const int box[4], unsigned int depthFunc,
+  double clearDepth, vtkBEFiberHullMapper* mapper)
+{
+  // With no color buffer bound and color writes off, the rasterizer needs none of the
+  // shading (on llvmpipe the shader variant drops it), only the cutaways' discards.
+  vtkOpenGLState* ostate = static_cast<vtkOpenGLRenderWindow*>(ren->GetRenderWindow())->GetState();
+  ostate->PushFramebufferBindings();
+  fbo->Bind();
+  fbo->DeactivateDrawBuffers();
+  fbo->DeactivateReadBuffer();
+  {
+    vtkOpenGLState::ScopedglViewport viewport(ostate);
+    vtkOpenGLState::ScopedglScissor scissor(ostate);
+    vtkOpenGLState::ScopedglDepthMask depthMask(ostate);
+    vtkOpenGLState::ScopedglColorMask colorMask(ostate);
+    vtkOpenGLState::ScopedglDepthFunc func(ostate);
+    vtkOpenGLState::ScopedglEnableDisable depthTest(ostate, GL_DEPTH_TEST);
+    vtkOpenGLState::ScopedglEnableDisable blend(ostate, GL_BLEND);
+    vtkOpenGLState::ScopedglEnableDisable scissorTest(ostate, GL_SCISSOR_TEST);
+    ostate->vtkglViewport(0, 0, w, h);
+    ostate->vtkglEnable(GL_SCISSOR_TEST);
+    ostate->vtkglScissor(
+      box[0], box[1], std::max(0, box[2] - box[0]), std::max(0, box[3] - box[1]));
+    ostate->vtkglDepthMask(GL_TRUE);
+    ostate->vtkglColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    ostate->vtkglEnable(GL_DEPTH_TEST);
+    ostate->vtkglDepthFunc(depthFunc);
+    ostate->vtkglDisable(GL_BLEND);
+    ostate->vtkglClearDepth(clearDepth);
+    ostate->vtkglClear(GL_DEPTH_BUFFER_BIT);
+    ostate->vtkglClearDepth(1.0);
+    mapper->Render(ren, this->DepthActor);
+  }
+  ostate->PopFramebufferBindings();
 }
 
 //------------------------------------------------------------------------------
@@ -644,51 +704,27 @@ void vtkBEFiberHullSilhouetteMapper::RenderFarWall(
   EnsureTarget(win, this->FarFramebuffer, this->FarTexture, nullptr, w, h);
   int rect[4] = { x0, y0, w, h };
   this->ScreenRectangle(ren, data, far, placement, 2.0, rect);
+  // (texture pixels, x0 y0 x1 y1:) the hull's rectangle, for the view-centre cut only the
+  // circle's square: the hull's shader reads the far depth only where a cut reaches
+  int box[4] = { rect[0] - x0, rect[1] - y0, rect[0] - x0 + rect[2], rect[1] - y0 + rect[3] };
+  if (source->GetCutawayMode() == vtkBEFiberHullMapper::VIEW_CENTER)
   {
-    // depth only, the farthest fragment wins (cleared to the near plane)
-    ostate->PushFramebufferBindings();
-    this->FarFramebuffer->Bind();
-    this->FarFramebuffer->DeactivateDrawBuffers();
-    this->FarFramebuffer->DeactivateReadBuffer();
-    vtkOpenGLState::ScopedglViewport viewport(ostate);
-    vtkOpenGLState::ScopedglScissor scissor(ostate);
-    vtkOpenGLState::ScopedglDepthMask depthMask(ostate);
-    vtkOpenGLState::ScopedglColorMask colorMask(ostate);
-    vtkOpenGLState::ScopedglDepthFunc depthFunc(ostate);
-    vtkOpenGLState::ScopedglEnableDisable depthTest(ostate, GL_DEPTH_TEST);
-    vtkOpenGLState::ScopedglEnableDisable blend(ostate, GL_BLEND);
-    vtkOpenGLState::ScopedglEnableDisable scissorTest(ostate, GL_SCISSOR_TEST);
-    ostate->vtkglViewport(0, 0, w, h);
-    // (texture pixels:) the hull's rectangle, for the view-centre cut only the circle's
-    // square: the hull's shader reads the far depth only where a cut reaches
-    int box[4] = { rect[0] - x0, rect[1] - y0, rect[0] - x0 + rect[2], rect[1] - y0 + rect[3] };
-    if (source->GetCutawayMode() == vtkBEFiberHullMapper::VIEW_CENTER)
+    double center[2];
+    double radius;
+    double offset[2];
+    source->ViewCenterCircle(ren, center, radius, offset);
+    int glvp[4];
+    ostate->vtkglGetIntegerv(GL_VIEWPORT, glvp); // (offset is for this viewport)
+    const double r = radius * (1.0 + source->GetCutawaySmoothness()) + 2.0;
+    for (int k = 0; k < 2; ++k)
     {
-      double center[2];
-      double radius;
-      double offset[2];
-      source->ViewCenterCircle(ren, center, radius, offset);
-      const double r = radius * (1.0 + source->GetCutawaySmoothness()) + 2.0;
-      for (int k = 0; k < 2; ++k)
-      {
-        const double c = center[k] - offset[k];
-        box[k] = std::max(box[k], static_cast<int>(std::floor(c - r)));
-        box[k + 2] = std::min(box[k + 2], static_cast<int>(std::ceil(c + r)));
-      }
+      const double c = center[k] - offset[k] - glvp[k];
+      box[k] = std::max(box[k], static_cast<int>(std::floor(c - r)));
+      box[k + 2] = std::min(box[k + 2], static_cast<int>(std::ceil(c + r)));
     }
-    ostate->vtkglEnable(GL_SCISSOR_TEST);
-    ostate->vtkglScissor(box[0], box[1], std::max(0, box[2] - box[0]), std::max(0, box[3] - box[1]));
-    ostate->vtkglDepthMask(GL_TRUE);
-    ostate->vtkglColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-    ostate->vtkglEnable(GL_DEPTH_TEST);
-    ostate->vtkglDepthFunc(GL_GREATER);
-    ostate->vtkglDisable(GL_BLEND);
-    ostate->vtkglClearDepth(0.0);
-    ostate->vtkglClear(GL_DEPTH_BUFFER_BIT);
-    ostate->vtkglClearDepth(1.0);
-    far->Render(ren, this->DepthActor);
-    ostate->PopFramebufferBindings();
   }
+  // the farthest fragment wins (cleared to the near plane)
+  this->DepthOnlyPass(ren, this->FarFramebuffer, w, h, box, GL_GREATER, 0.0, far);
   this->SetFarDepth(this->FarTexture);
 }
 
@@ -743,60 +779,22 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
   ren->GetTiledSizeAndOrigin(&w, &h, &x0, &y0);
   EnsureTarget(win, this->Framebuffer, this->DepthTexture, nullptr, w, h);
 
-  // With BE_SILHOUETTE_TIMING set, each pass is timed between glFinish() calls and printed
-  // (what the two passes cost; it stalls the pipeline, so not for frame-time benchmarks).
-  static const bool timing = std::getenv("BE_SILHOUETTE_TIMING") != nullptr;
-  auto mark = [](bool on) {
-    if (on)
-    {
-      glFinish();
-    }
-    return std::chrono::steady_clock::now();
-  };
-  const auto t0 = mark(timing);
+  const bool timing = SilhouetteTiming();
+  const auto t0 = Mark(timing);
 
   // Only the hull's screen rectangle (plus the line width) can hold a silhouette: the edge
   // pass covers that, and reads the depth texture up to the line width (plus a pixel) beyond
   // it, so the depth pass clears and draws that much more (in texture pixels).
   int rect[4] = { x0, y0, w, h };
   this->ScreenRectangle(ren, data, depth, placement, this->Width + 2.0, rect);
-  const int grow = static_cast<int>(std::ceil(this->Width)) + 1;
-  const int dx0 = std::max(0, rect[0] - x0 - grow);
-  const int dy0 = std::max(0, rect[1] - y0 - grow);
-  const int dx1 = std::min(w, rect[0] - x0 + rect[2] + grow);
-  const int dy1 = std::min(h, rect[1] - y0 + rect[3] + grow);
+  int dx0, dy0, dx1, dy1;
+  this->GrownBox(rect, x0, y0, w, h, dx0, dy0, dx1, dy1);
 
-  // 1. the hull's depth, cutaways applied, into a depth-only framebuffer: with no color
-  // buffer bound and color writes off, the rasterizer needs none of the shading (on llvmpipe
-  // the shader variant drops it), only the cutaways' discards
-  {
-    ostate->PushFramebufferBindings();
-    this->Framebuffer->Bind();
-    this->Framebuffer->DeactivateDrawBuffers();
-    this->Framebuffer->DeactivateReadBuffer();
-    vtkOpenGLState::ScopedglViewport viewport(ostate);
-    vtkOpenGLState::ScopedglScissor scissor(ostate);
-    vtkOpenGLState::ScopedglDepthMask depthMask(ostate);
-    vtkOpenGLState::ScopedglColorMask colorMask(ostate);
-    vtkOpenGLState::ScopedglDepthFunc depthFunc(ostate);
-    vtkOpenGLState::ScopedglEnableDisable depthTest(ostate, GL_DEPTH_TEST);
-    vtkOpenGLState::ScopedglEnableDisable blend(ostate, GL_BLEND);
-    vtkOpenGLState::ScopedglEnableDisable scissorTest(ostate, GL_SCISSOR_TEST);
-    ostate->vtkglViewport(0, 0, w, h);
-    ostate->vtkglEnable(GL_SCISSOR_TEST);
-    ostate->vtkglScissor(dx0, dy0, std::max(0, dx1 - dx0), std::max(0, dy1 - dy0));
-    ostate->vtkglDepthMask(GL_TRUE);
-    ostate->vtkglColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-    ostate->vtkglEnable(GL_DEPTH_TEST);
-    ostate->vtkglDepthFunc(GL_LEQUAL);
-    ostate->vtkglDisable(GL_BLEND);
-    ostate->vtkglClearDepth(1.0);
-    ostate->vtkglClear(GL_DEPTH_BUFFER_BIT);
-    depth->Render(ren, this->DepthActor);
-    ostate->PopFramebufferBindings();
-  }
+  // 1. the hull's depth, cutaways applied, into a depth-only framebuffer
+  const int box[4] = { dx0, dy0, dx1, dy1 };
+  this->DepthOnlyPass(ren, this->Framebuffer, w, h, box, GL_LEQUAL, 1.0, depth);
 
-  const auto t1 = mark(timing);
+  const auto t1 = Mark(timing);
   // 2. the edge pass over the hull's rectangle
   if (this->EdgePass(ren, this->DepthTexture, nullptr, rect))
   {
@@ -804,7 +802,7 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
   }
   if (timing)
   {
-    const auto t2 = mark(true);
+    const auto t2 = Mark(true);
     std::fprintf(stderr, "[beSilhouette] depth pass %.3f ms, edge pass %.3f ms\n",
       std::chrono::duration<double, std::milli>(t1 - t0).count(),
       std::chrono::duration<double, std::milli>(t2 - t1).count());

@@ -183,6 +183,16 @@ protected:
   bool EdgePass(vtkRenderer* ren, vtkTextureObject* depth, vtkTextureObject* color,
     const int rect[4]);
 
+  /// rect (window pixels) grown by the line width plus a pixel, in the w x h target's pixels
+  /// (x0, y0: the viewport's origin), clamped to it.
+  void GrownBox(const int rect[4], int x0, int y0, int w, int h, int& bx0, int& by0, int& bx1,
+    int& by1) const;
+
+  /// Draws mapper (with DepthActor) into fbo's depth only: viewport (0, 0, w, h), the box
+  /// (x0, y0, x1, y1, in its pixels) cleared to clearDepth, then drawn with depthFunc.
+  void DepthOnlyPass(vtkRenderer* ren, vtkOpenGLFramebufferObject* fbo, int w, int h,
+    const int box[4], unsigned int depthFunc, double clearDepth, vtkBEFiberHullMapper* mapper);
+
   /// For hulls whose view cut opens folds too (vtkBEFiberHullMapper::CutsFolds): draws the
   /// hull's farthest depth into FarTexture and hands it to the hull's mappers for this frame.
   void RenderFarWall(vtkRenderer* ren, vtkBEFiberHullMapper* source);
