@@ -4,6 +4,7 @@
 #include "vtkBEFiberHullSilhouetteMapper.h"
 
 #include "vtkObjectFactory.h"
+#include "vtkTextureObject.h"
 #include "vtkOpenGLRenderWindow.h"
 #include "vtkOpenGLState.h"
 #include "vtkRenderer.h"
@@ -142,6 +143,18 @@ void vtkBEFiberHullMapper::ViewCenterCircle(
 }
 
 //------------------------------------------------------------------------------
+void vtkBEFiberHullMapper::SetFarDepth(vtkTextureObject* t)
+{
+  this->FarDepth = t;
+}
+
+//------------------------------------------------------------------------------
+vtkTextureObject* vtkBEFiberHullMapper::GetFarDepth() const
+{
+  return this->FarDepth;
+}
+
+//------------------------------------------------------------------------------
 void vtkBEFiberHullMapper::SetSilhouettes(vtkBEFiberHullSilhouetteMapper* s)
 {
   this->Silhouettes = s;
@@ -179,6 +192,7 @@ void vtkBEFiberHullMapper::CopyHullSettings(vtkBEFiberHullMapper* o)
     o->IntersectionColor[0], o->IntersectionColor[1], o->IntersectionColor[2]);
   this->SetIntersectionWidth(o->IntersectionWidth);
   this->SetDitheredTransparency(o->DitheredTransparency);
+  this->SetFarWallOnly(o->FarWallOnly);
 }
 
 //------------------------------------------------------------------------------

@@ -150,6 +150,9 @@ protected:
   vtkNew<vtkBEFiberHullMapper> DepthMapper;
   vtkNew<vtkBEFiberHullMapper> DepthLODMapper;
   vtkNew<vtkActor> DepthActor;
+  // and with these, farthest first, into the far-wall depth texture (view cuts on folds)
+  vtkNew<vtkBEFiberHullMapper> FarMapper;
+  vtkNew<vtkBEFiberHullMapper> FarLODMapper;
   // draws the blended route's translucent fragments with the hull actor's look
   vtkNew<vtkActor> BlendActor;
 
@@ -180,14 +183,34 @@ protected:
   bool EdgePass(vtkRenderer* ren, vtkTextureObject* depth, vtkTextureObject* color,
     const int rect[4]);
 
+  /// rect (window pixels) grown by the line width plus a pixel, in the w x h target's pixels
+  /// (x0, y0: the viewport's origin), clamped to it.
+  void GrownBox(const int rect[4], int x0, int y0, int w, int h, int& bx0, int& by0, int& bx1,
+    int& by1) const;
+
+  /// Draws mapper (with DepthActor) into fbo's depth only: viewport (0, 0, w, h), the box
+  /// (x0, y0, x1, y1, in its pixels) cleared to clearDepth, then drawn with depthFunc.
+  void DepthOnlyPass(vtkRenderer* ren, vtkOpenGLFramebufferObject* fbo, int w, int h,
+    const int box[4], unsigned int depthFunc, double clearDepth, vtkBEFiberHullMapper* mapper);
+
+  /// For hulls whose view cut opens folds too (vtkBEFiberHullMapper::CutsFolds): draws the
+  /// hull's farthest depth into FarTexture and hands it to the hull's mappers for this frame.
+  void RenderFarWall(vtkRenderer* ren, vtkBEFiberHullMapper* source);
+
+  /// The four hull mappers that draw with this frame's far-wall depth.
+  void SetFarDepth(vtkTextureObject* t);
+
   vtkOpenGLFramebufferObject* Framebuffer = nullptr;
   vtkTextureObject* DepthTexture = nullptr; // the framebuffer's only attachment
+  vtkOpenGLFramebufferObject* FarFramebuffer = nullptr;
+  vtkTextureObject* FarTexture = nullptr;
   // the deferred draw's target: the hull's color and depth
   vtkOpenGLFramebufferObject* DeferFramebuffer = nullptr;
   vtkTextureObject* DeferDepth = nullptr;
   vtkTextureObject* DeferColor = nullptr;
   std::unique_ptr<vtkOpenGLQuadHelper> Quad;
   bool DeferArmed = false;
+  bool Ordered = false; // this mapper's actor renders before the hull's
   int Pass = 0;
 
   double Width = 1.5;
