@@ -359,11 +359,7 @@ bool vtkBEFiberHullSilhouetteMapper::RenderBlended(vtkRenderer* ren)
   this->FollowPlacement(actor, placement);
   vtkProperty* prop = this->HullActor->GetProperty();
   const bool timing = SilhouetteTiming();
-  if (timing)
-  {
-    glFinish();
-  }
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = Mark(timing);
 
   vtkOpenGLRenderWindow* win = static_cast<vtkOpenGLRenderWindow*>(ren->GetRenderWindow());
   vtkOpenGLState* ostate = win->GetState();
@@ -425,9 +421,9 @@ bool vtkBEFiberHullSilhouetteMapper::RenderBlended(vtkRenderer* ren)
   source->SetRenderLayer(vtkBEFiberHullMapper::OPAQUE_ONLY);
   if (timing)
   {
-    glFinish();
+    const auto t1 = Mark(true);
     std::fprintf(stderr, "[beSilhouette] blended pass (mode %d) %.3f ms\n", source->GetCutawayMode(),
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      std::chrono::duration<double, std::milli>(t1 - t0).count());
   }
   return true;
 }
