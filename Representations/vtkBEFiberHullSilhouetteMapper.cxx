@@ -622,7 +622,7 @@ void vtkBEFiberHullSilhouetteMapper::SetFarDepth(vtkTextureObject* t)
 //------------------------------------------------------------------------------
 void vtkBEFiberHullSilhouetteMapper::DepthOnlyPass(vtkRenderer* ren,
   vtkOpenGLFramebufferObject* fbo, int w, int h, const int box[4], unsigned int depthFunc,
-  double clearDepth, vtkBEFiberHullMapper* mapper)
+  double clearDepth, bool cullFront, vtkBEFiberHullMapper* mapper)
 {
   // With no color buffer bound and color writes off, the rasterizer needs none of the
   // shading (on llvmpipe the shader variant drops it), only the cutaways' discards.
@@ -640,6 +640,9 @@ void vtkBEFiberHullSilhouetteMapper::DepthOnlyPass(vtkRenderer* ren,
     vtkOpenGLState::ScopedglEnableDisable depthTest(ostate, GL_DEPTH_TEST);
     vtkOpenGLState::ScopedglEnableDisable blend(ostate, GL_BLEND);
     vtkOpenGLState::ScopedglEnableDisable scissorTest(ostate, GL_SCISSOR_TEST);
+    vtkOpenGLState::ScopedglEnableDisable cull(ostate, GL_CULL_FACE);
+    GLint cullMode = GL_BACK;
+    ostate->vtkglGetIntegerv(GL_CULL_FACE_MODE, &cullMode);
     ostate->vtkglViewport(0, 0, w, h);
     ostate->vtkglEnable(GL_SCISSOR_TEST);
     ostate->vtkglScissor(
@@ -649,10 +652,20 @@ void vtkBEFiberHullSilhouetteMapper::DepthOnlyPass(vtkRenderer* ren,
     ostate->vtkglEnable(GL_DEPTH_TEST);
     ostate->vtkglDepthFunc(depthFunc);
     ostate->vtkglDisable(GL_BLEND);
+    if (cullFront)
+    {
+      ostate->vtkglEnable(GL_CULL_FACE);
+      ostate->vtkglCullFace(GL_FRONT);
+    }
+    else
+    {
+      ostate->vtkglDisable(GL_CULL_FACE);
+    }
     ostate->vtkglClearDepth(clearDepth);
     ostate->vtkglClear(GL_DEPTH_BUFFER_BIT);
     ostate->vtkglClearDepth(1.0);
     mapper->Render(ren, this->DepthActor);
+    ostate->vtkglCullFace(static_cast<unsigned int>(cullMode));
   }
   ostate->PopFramebufferBindings();
 }
@@ -719,8 +732,18 @@ void vtkBEFiberHullSilhouetteMapper::RenderFarWall(
       box[k + 2] = std::min(box[k + 2], static_cast<int>(std::ceil(c + r)));
     }
   }
-  // the farthest fragment wins (cleared to the near plane)
-  this->DepthOnlyPass(ren, this->FarFramebuffer, w, h, box, GL_GREATER, 0.0, far);
+  // the farthest back face wins (cleared to the near plane): the far wall is the inner side
+  // of the hull's far half, a back face on a closed hull; culling the front faces halves the
+  // pass
+  const bool timing = SilhouetteTiming();
+  const auto t0 = Mark(timing);
+  this->DepthOnlyPass(ren, this->FarFramebuffer, w, h, box, GL_GREATER, 0.0, true, far);
+  if (timing)
+  {
+    const auto t1 = Mark(true);
+    std::fprintf(stderr, "[beSilhouette] far-wall pass %.3f ms\n",
+      std::chrono::duration<double, std::milli>(t1 - t0).count());
+  }
   this->SetFarDepth(this->FarTexture);
 }
 
@@ -788,7 +811,7 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
 
   // 1. the hull's depth, cutaways applied, into a depth-only framebuffer
   const int box[4] = { dx0, dy0, dx1, dy1 };
-  this->DepthOnlyPass(ren, this->Framebuffer, w, h, box, GL_LEQUAL, 1.0, depth);
+  this->DepthOnlyPass(ren, this->Framebuffer, w, h, box, GL_LEQUAL, 1.0, false, depth);
 
   const auto t1 = Mark(timing);
   // 2. the edge pass over the hull's rectangle
