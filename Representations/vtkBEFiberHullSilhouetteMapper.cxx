@@ -12,6 +12,7 @@
 #include "vtkObjectFactory.h"
 #include "vtkMatrix3x3.h"
 #include "vtkOpenGLCamera.h"
+#include "vtkOpenGLFXAAFilter.h"
 #include "vtkOpenGLFramebufferObject.h"
 #include "vtkInformation.h"
 #include "vtkOpenGLQuadHelper.h"
@@ -172,6 +173,10 @@ void vtkBEFiberHullSilhouetteMapper::ReleaseGraphicsResources(vtkWindow* win)
     this->Quad->ReleaseGraphicsResources(win);
     this->Quad.reset();
   }
+  if (this->FXAA)
+  {
+    this->FXAA->ReleaseGraphicsResources();
+  }
   this->Superclass::ReleaseGraphicsResources(win);
 }
 
@@ -287,6 +292,17 @@ void vtkBEFiberHullSilhouetteMapper::PrepareFrame(vtkRenderer* ren, vtkActor* se
   this->Ordered = ordered;
   blended = blended && ordered;
   this->Route = !wants ? 0 : (blended ? 1 : 2);
+  // VTK applies FXAA after the translucent pass, before the volumetric one, where the
+  // blended fragments are drawn: it would smooth the opaque image's hard edge where the cut
+  // begins (the hull missing behind its soft rim: fiber-colored specks along the rim) and
+  // leave the blended fragments out. On this route the renderer's FXAA waits for
+  // RenderBlended, which runs it over the finished image.
+  this->RestoreFXAA(ren);
+  if (this->Route == 1 && ren->GetUseFXAA())
+  {
+    ren->UseFXAAOff();
+    this->FXAAHeld = true;
+  }
   this->Pass = 0;
   this->SetFarDepth(nullptr); // (until this frame's far wall is drawn)
   // One hull draw for the hull and its silhouettes where the hull is opaque and whole here
@@ -321,7 +337,43 @@ void vtkBEFiberHullSilhouetteMapper::PrepareFrame(vtkRenderer* ren, vtkActor* se
 }
 
 //------------------------------------------------------------------------------
+void vtkBEFiberHullSilhouetteMapper::RestoreFXAA(vtkRenderer* ren)
+{
+  if (this->FXAAHeld)
+  {
+    ren->UseFXAAOn();
+    this->FXAAHeld = false;
+  }
+}
+
+//------------------------------------------------------------------------------
 bool vtkBEFiberHullSilhouetteMapper::RenderBlended(vtkRenderer* ren)
+{
+  const bool drawn = this->DrawBlended(ren);
+  if (this->FXAAHeld)
+  {
+    // the renderer's FXAA, held back by PrepareFrame, now over the image with the blended
+    // fragments (before the overlays, as VTK orders it)
+    auto* oren = vtkOpenGLRenderer::SafeDownCast(ren);
+    if (oren && !ren->GetSelector())
+    {
+      if (!this->FXAA)
+      {
+        this->FXAA = vtkSmartPointer<vtkOpenGLFXAAFilter>::New();
+      }
+      if (ren->GetFXAAOptions())
+      {
+        this->FXAA->UpdateConfiguration(ren->GetFXAAOptions());
+      }
+      this->FXAA->Execute(oren);
+    }
+    this->RestoreFXAA(ren);
+  }
+  return drawn;
+}
+
+//------------------------------------------------------------------------------
+bool vtkBEFiberHullSilhouetteMapper::DrawBlended(vtkRenderer* ren)
 {
   this->DeferArmed = false; // (the opaque pass is over; this draw is not the hull's own)
   if (this->Route != 1 || ren->GetSelector() || !this->HullActor || !this->HullMapper ||

@@ -23,6 +23,7 @@
 #include "BundleExplorerRepresentationsModule.h" // for export macro
 #include "vtkMapper.h"
 #include "vtkNew.h" // for vtkNew
+#include "vtkSmartPointer.h" // for vtkSmartPointer
 
 #include <memory> // for std::unique_ptr
 
@@ -31,6 +32,7 @@ class vtkDataObject;
 class vtkBEFiberHullMapper;
 class vtkMatrix4x4;
 class vtkOpenGLFramebufferObject;
+class vtkOpenGLFXAAFilter;
 class vtkOpenGLQuadHelper;
 class vtkOpenGLRenderWindow;
 class vtkOpenGLState;
@@ -94,6 +96,9 @@ public:
   /// PrepareFrame decides (called by vtkBEFiberHullOverlayActor in the opaque stage, before
   /// the hull actor renders). AlwaysDepthPeel forces the second route; Distributed (the
   /// hull is split across rendering ranks) too.
+  /// On the blended route PrepareFrame also holds back the renderer's FXAA (VTK runs it
+  /// before the volumetric pass, where RenderBlended draws), and RenderBlended runs it after
+  /// the blended fragments, with the renderer's FXAA options.
   void PrepareFrame(vtkRenderer* ren, vtkActor* self);
   bool RenderBlended(vtkRenderer* ren);
   void SetAlwaysDepthPeel(bool on) { this->AlwaysDepthPeel = on; }
@@ -212,6 +217,12 @@ protected:
   vtkTextureObject* DeferColor = nullptr;
   std::unique_ptr<vtkOpenGLQuadHelper> Quad;
   bool DeferArmed = false;
+  // the renderer's FXAA, held back for this frame on the blended route (see PrepareFrame)
+  bool FXAAHeld = false;
+  vtkSmartPointer<vtkOpenGLFXAAFilter> FXAA;
+  void RestoreFXAA(vtkRenderer* ren);
+  /// RenderBlended's draw; false when nothing was drawn.
+  bool DrawBlended(vtkRenderer* ren);
   bool Ordered = false; // this mapper's actor renders before the hull's
   int Pass = 0;
 

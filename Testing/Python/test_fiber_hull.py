@@ -265,6 +265,7 @@ def route():
     return hd.GetProperty("TranslucencyRoute").GetData()
 
 
+view.UseFXAA = 1  # (the images below are smoothed; see the check)
 setups = [("viewcenter", dict(CutawayMode="ViewCenter", CutawayRadius=0.2, CutawaySmoothness=0.3)),
           ("viewvector", dict(CutawayMode="ViewVector", FacingThreshold=0.5, CutawaySmoothness=0.2)),
           ("marker_faint", dict(CutawayMode="Marker", MarkerPosition=top, MarkerRadius=8, CutawayOpacity=0.3)),
@@ -279,13 +280,19 @@ for name, props in setups:
         routes[peel] = route() if local else None
     diff = np.abs(imgs[0] - imgs[1])
     bad = float((diff.max(axis=2) > 40).mean())
-    report("blended vs depth peeling, " + name, mean_abs_diff=diff.mean(), px_over_40=bad)
+    bad20 = float((diff.max(axis=2) > 20).mean())
+    report("blended vs depth peeling, " + name, mean_abs_diff=diff.mean(), px_over_40=bad,
+           px_over_20=bad20)
     if local:
         betest.check(routes[0] == 1 and routes[1] == 2,
                      "%s: routes %s (want 1 blended, 2 with AlwaysDepthPeel)" % (name, routes))
-    betest.check(diff.mean() < 1.0 and bad < 0.01,
-                 "%s: blended route differs from depth peeling: mean %.3f, %.4f of pixels over 40"
-                 % (name, diff.mean(), bad))
+    # (FXAA on, as ParaView's default here: VTK runs it before the pass that draws the
+    # blended fragments, which therefore runs it again itself; without that, fiber-colored
+    # specks along the view-centre cut's rim, 0.16% of the pixels over 20, and a view-vector
+    # mean difference of 0.41)
+    betest.check(diff.mean() < 0.1 and bad20 < 2e-4,
+                 "%s: blended route differs from depth peeling: mean %.3f, %.5f of pixels over 20"
+                 % (name, diff.mean(), bad20))
     betest.check(imgs[0].std() > 3.0, "%s: blank image" % name)
     hd.AlwaysDepthPeel = 0
     hd.CutawayOpacity = 0.0
@@ -323,7 +330,7 @@ for peel in (0, 1):
 hd.AlwaysDepthPeel = 0
 diff = np.abs(moved[0] - moved[1])
 report("moved hull, blended vs depth peeling", mean_abs_diff=diff.mean(), hull=hullish(moved[0]).mean())
-betest.check(diff.mean() < 1.0 and hullish(moved[0]).mean() > 0.05,
+betest.check(diff.mean() < 0.1 and hullish(moved[0]).mean() > 0.05,
              "moved hull: blended differs from depth peeling (mean %.3f) or no hull (%.3f)"
              % (diff.mean(), hullish(moved[0]).mean()))
 hd.Position = [0.0, 0.0, 0.0]
