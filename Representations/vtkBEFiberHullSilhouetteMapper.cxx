@@ -80,7 +80,8 @@ void vtkBEFiberHullSilhouetteMapper::GrownBox(const int rect[4], int x0, int y0,
 vtkBEFiberHullSilhouetteMapper::vtkBEFiberHullSilhouetteMapper()
 {
   this->SetScalarVisibility(0);
-  for (vtkBEFiberHullMapper* m : { this->DepthMapper.Get(), this->DepthLODMapper.Get() })
+  for (vtkBEFiberHullMapper* m : { this->DepthMapper.Get(), this->DepthLODMapper.Get(),
+         this->OwnMapper.Get(), this->OwnLODMapper.Get() })
   {
     m->SetScalarVisibility(0);
     m->SetAlphaCut(0.5);
@@ -105,7 +106,8 @@ vtkBEFiberHullSilhouetteMapper::~vtkBEFiberHullSilhouetteMapper()
   for (vtkObject* o : { static_cast<vtkObject*>(this->DepthTexture),
          static_cast<vtkObject*>(this->FarFramebuffer), static_cast<vtkObject*>(this->FarTexture),
          static_cast<vtkObject*>(this->DeferFramebuffer),
-         static_cast<vtkObject*>(this->DeferDepth), static_cast<vtkObject*>(this->DeferColor) })
+         static_cast<vtkObject*>(this->DeferDepth), static_cast<vtkObject*>(this->DeferColor),
+         static_cast<vtkObject*>(this->OwnFramebuffer), static_cast<vtkObject*>(this->OwnTexture) })
   {
     if (o)
     {
@@ -141,6 +143,16 @@ void vtkBEFiberHullSilhouetteMapper::ReleaseGraphicsResources(vtkWindow* win)
   this->DepthLODMapper->ReleaseGraphicsResources(win);
   this->FarMapper->ReleaseGraphicsResources(win);
   this->FarLODMapper->ReleaseGraphicsResources(win);
+  this->OwnMapper->ReleaseGraphicsResources(win);
+  this->OwnLODMapper->ReleaseGraphicsResources(win);
+  if (this->OwnFramebuffer)
+  {
+    this->OwnFramebuffer->ReleaseGraphicsResources(win);
+  }
+  if (this->OwnTexture)
+  {
+    this->OwnTexture->ReleaseGraphicsResources(win);
+  }
   if (this->FarFramebuffer)
   {
     this->FarFramebuffer->ReleaseGraphicsResources(win);
@@ -662,7 +674,8 @@ bool vtkBEFiberHullSilhouetteMapper::RenderDeferred(
 void vtkBEFiberHullSilhouetteMapper::SetFarDepth(vtkTextureObject* t)
 {
   for (vtkBEFiberHullMapper* m : { this->HullMapper, this->HullLODMapper,
-         this->DepthMapper.Get(), this->DepthLODMapper.Get() })
+         this->DepthMapper.Get(), this->DepthLODMapper.Get(), this->OwnMapper.Get(),
+         this->OwnLODMapper.Get() })
   {
     if (m)
     {
@@ -864,10 +877,50 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
   // 1. the hull's depth, cutaways applied, into a depth-only framebuffer
   const int box[4] = { dx0, dy0, dx1, dy1 };
   this->DepthOnlyPass(ren, this->Framebuffer, w, h, box, GL_LEQUAL, 1.0, false, depth);
+  // 1b. split across ranks: this rank's own piece too, so that each line is drawn by the
+  // rank that holds the surface it belongs to (the nearer side of the depth jump). Every rank
+  // finds the same lines in the whole hull's depth; drawn by all, a line would come with each
+  // rank's image, and where the ranks' images are blended in visibility order without depth
+  // (ordered compositing, for translucent geometry) a line from a rank in front covered what
+  // another rank draws nearer (fibers in front of the hull).
+  vtkTextureObject* own = nullptr;
+  vtkDataObject* piece = source->GetInputDataObject(0, 0);
+  if (data != piece)
+  {
+    vtkBEFiberHullMapper* ownMapper = lod ? this->OwnLODMapper.Get() : this->OwnMapper.Get();
+    if (ownMapper->GetInputDataObject(0, 0) != piece)
+    {
+      ownMapper->SetInputDataObject(piece);
+    }
+    ownMapper->CopyHullSettings(source);
+    if (ownMapper->GetCompositeDataDisplayAttributes() != source->GetCompositeDataDisplayAttributes())
+    {
+      ownMapper->SetCompositeDataDisplayAttributes(source->GetCompositeDataDisplayAttributes());
+    }
+    EnsureTarget(win, this->OwnFramebuffer, this->OwnTexture, nullptr, w, h);
+    if (piece)
+    {
+      this->DepthOnlyPass(ren, this->OwnFramebuffer, w, h, box, GL_LEQUAL, 1.0, false, ownMapper);
+    }
+    else
+    {
+      // (no piece here: nothing of the hull is this rank's; cleared to the background)
+      ostate->PushFramebufferBindings();
+      this->OwnFramebuffer->Bind();
+      vtkOpenGLState::ScopedglDepthMask depthMask(ostate);
+      vtkOpenGLState::ScopedglEnableDisable scissorTest(ostate, GL_SCISSOR_TEST);
+      ostate->vtkglDisable(GL_SCISSOR_TEST);
+      ostate->vtkglDepthMask(GL_TRUE);
+      ostate->vtkglClearDepth(1.0);
+      ostate->vtkglClear(GL_DEPTH_BUFFER_BIT);
+      ostate->PopFramebufferBindings();
+    }
+    own = this->OwnTexture;
+  }
 
   const auto t1 = Mark(timing);
   // 2. the edge pass over the hull's rectangle
-  if (this->EdgePass(ren, this->DepthTexture, nullptr, rect))
+  if (this->EdgePass(ren, this->DepthTexture, nullptr, rect, own))
   {
     this->Pass = 1;
   }
@@ -881,8 +934,8 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
 }
 
 //------------------------------------------------------------------------------
-bool vtkBEFiberHullSilhouetteMapper::EdgePass(
-  vtkRenderer* ren, vtkTextureObject* depthTex, vtkTextureObject* colorTex, const int rect[4])
+bool vtkBEFiberHullSilhouetteMapper::EdgePass(vtkRenderer* ren, vtkTextureObject* depthTex,
+  vtkTextureObject* colorTex, const int rect[4], vtkTextureObject* ownTex)
 {
   vtkOpenGLRenderWindow* win = static_cast<vtkOpenGLRenderWindow*>(ren->GetRenderWindow());
   vtkOpenGLState* ostate = win->GetState();
@@ -910,6 +963,12 @@ bool vtkBEFiberHullSilhouetteMapper::EdgePass(
   prog->SetUniformi(
     "beHullColor", colorTex ? colorTex->GetTextureUnit() : depthTex->GetTextureUnit());
   prog->SetUniformi("beComposite", colorTex ? 1 : 0);
+  if (ownTex)
+  {
+    ownTex->Activate();
+  }
+  prog->SetUniformi("beOwnDepth", ownTex ? ownTex->GetTextureUnit() : depthTex->GetTextureUnit());
+  prog->SetUniformi("beOwnOn", ownTex ? 1 : 0);
   prog->SetUniformf("beWidth", static_cast<float>(this->Width));
   float color[3] = { static_cast<float>(this->Color[0]), static_cast<float>(this->Color[1]),
     static_cast<float>(this->Color[2]) };
@@ -939,6 +998,10 @@ bool vtkBEFiberHullSilhouetteMapper::EdgePass(
   if (colorTex)
   {
     colorTex->Deactivate();
+  }
+  if (ownTex)
+  {
+    ownTex->Deactivate();
   }
   depthTex->Deactivate();
   return true;

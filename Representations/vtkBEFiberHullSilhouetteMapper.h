@@ -12,6 +12,10 @@
  *     where the linearised depth jumps (against the background or by more than
  *     DepthThreshold relative to a neighbour up to Width pixels away) in Color, writing the
  *     nearer depth, so fibers in front of the hull hide the line and fibers behind do not.
+ * With the hull split across rendering ranks, step 1 draws the whole hull (every rank finds
+ * the same lines) and then this rank's piece alone; step 2 keeps the lines whose nearer side
+ * lies on that piece, so each line comes with one rank's image (ordered compositing blends
+ * the ranks' images without depth).
  * Both passes are scissored to that rectangle (the depth pass a line width more, for the
  * edge pass's neighbours).
  * Nothing is drawn during hardware selection or with Width 0. Width, Color and DepthThreshold
@@ -155,6 +159,11 @@ protected:
   vtkNew<vtkBEFiberHullMapper> DepthMapper;
   vtkNew<vtkBEFiberHullMapper> DepthLODMapper;
   vtkNew<vtkActor> DepthActor;
+  // split across ranks: this rank's piece alone, into OwnTexture (which lines are its own)
+  vtkNew<vtkBEFiberHullMapper> OwnMapper;
+  vtkNew<vtkBEFiberHullMapper> OwnLODMapper;
+  vtkOpenGLFramebufferObject* OwnFramebuffer = nullptr;
+  vtkTextureObject* OwnTexture = nullptr;
   // and with these, farthest first, into the far-wall depth texture (view cuts on folds)
   vtkNew<vtkBEFiberHullMapper> FarMapper;
   vtkNew<vtkBEFiberHullMapper> FarLODMapper;
@@ -184,9 +193,11 @@ protected:
     vtkTextureObject*& depth, vtkTextureObject** color, int w, int h);
 
   /// The pass over rect (window pixels) that draws the silhouettes found in depth, and
-  /// with color given the hull's own pixels from color and depth.
+  /// with color given the hull's own pixels from color and depth; with own given (this
+  /// rank's piece's depth, the hull split across ranks) only the lines whose nearer side
+  /// lies on this rank's piece.
   bool EdgePass(vtkRenderer* ren, vtkTextureObject* depth, vtkTextureObject* color,
-    const int rect[4]);
+    const int rect[4], vtkTextureObject* own = nullptr);
 
   /// rect (window pixels) grown by the line width plus a pixel, in the w x h target's pixels
   /// (x0, y0: the viewport's origin), clamped to it.

@@ -11,6 +11,8 @@ in vec2 texCoord;
 uniform sampler2D beDepth;
 uniform sampler2D beHullColor;
 uniform int beComposite;
+uniform sampler2D beOwnDepth;  // this rank's piece alone (the hull split across ranks)
+uniform int beOwnOn;
 uniform float beWidth;         // pixels
 uniform vec3 beColor;
 uniform float beNear;
@@ -33,13 +35,19 @@ float beLinear(float d)
 // lookup at texCoord + dist * direction reads, clamped to the texture like ClampToEdge.
 const vec2 beDirs[8] = vec2[8](vec2(1.0, 0.0), vec2(-1.0, 0.0), vec2(0.0, 1.0), vec2(0.0, -1.0),
   vec2(0.7071, 0.7071), vec2(-0.7071, 0.7071), vec2(0.7071, -0.7071), vec2(-0.7071, -0.7071));
-float beRingMin(vec2 size, ivec2 top, float dist)
+float beRingMin(vec2 size, ivec2 top, float dist, out ivec2 at)
 {
   float m = 1.0;
+  at = ivec2(0);
   for (int i = 0; i < 8; ++i)
   {
     ivec2 q = clamp(ivec2(floor((texCoord + beDirs[i] * dist / size) * size)), ivec2(0), top);
-    m = min(m, texelFetch(beDepth, q, 0).r);
+    float d = texelFetch(beDepth, q, 0).r;
+    if (d < m)
+    {
+      m = d;
+      at = q;
+    }
   }
   return m;
 }
@@ -59,17 +67,26 @@ void main()
   float dc = texelFetch(beDepth, p, 0).r;
   float lc = dc < 1.0 ? beLinear(dc) : 0.0;
   float nearest = 1.0;
+  ivec2 nearAt = p;
   int rings = beWidth > 1.5 ? 2 : 1;
   for (int k = 0; k < rings; ++k)
   {
     float dist = k == 0 ? beWidth : 0.5 * beWidth;
-    float dn = beRingMin(vec2(size), top, dist);
+    ivec2 at;
+    float dn = beRingMin(vec2(size), top, dist, at);
     // hull there (nearer than here), and here background or a jump larger than a slanted
     // surface gives
-    if (dn < 1.0 && dn < dc && (dc >= 1.0 || lc - beLinear(dn) > beThreshold * lc * dist))
+    if (dn < 1.0 && dn < dc && (dc >= 1.0 || lc - beLinear(dn) > beThreshold * lc * dist) &&
+      dn < nearest)
     {
-      nearest = min(nearest, dn);
+      nearest = dn;
+      nearAt = at;
     }
+  }
+  // split across ranks: the line is this rank's where its nearer side is this rank's surface
+  if (beOwnOn != 0 && nearest < 1.0 && abs(texelFetch(beOwnDepth, nearAt, 0).r - nearest) > 1e-6)
+  {
+    nearest = 1.0;
   }
   if (nearest >= 1.0)
   {

@@ -92,17 +92,14 @@ def shot(name):
     return path, betest.read_png(path)[::-1]  # the PNG reader's row 0 is the bottom
 
 
-def dark_like_baseline(name, img, translucent=False):
+def dark_like_baseline(name, img):
     """The silhouettes' dark pixels match the baseline's in number (a false line along a rank
-    split or a missing contour changes it by far more than rendering noise). Known limitation:
-    with 2 ranks, a translucent hull split between them shows stray silhouette pieces through
-    its see-through parts (ordered compositing blends the ranks' images without depth), so
-    there the count is only reported."""
+    split or a missing contour changes it by far more than rendering noise; so do lines that
+    a rank in front draws over what another rank holds nearer, when the ranks' images of a
+    translucent hull are blended in visibility order without depth)."""
     base = betest.read_png(os.path.join(betest.BASELINES, name + ".png"))
     nb, nc = int((base.max(axis=2) < 50).sum()), int((img.max(axis=2) < 50).sum())
     print("%s: %d dark pixels, baseline %d" % (name, nc, nb), flush=True)
-    if translucent and mode == "mpi":
-        return
     betest.check(abs(nc - nb) <= 0.05 * nb + 20, "%s: %d dark pixels, baseline %d" % (name, nc, nb))
 
 
@@ -175,7 +172,7 @@ hd.CutawayRadius = 0.2
 hd.CutawaySmoothness = 0.3
 path, img = shot("viewcenter")
 betest.compare_image(path, "fiber_hull_viewcenter", tolerance=3.0, max_bad_fraction=0.02)
-dark_like_baseline("fiber_hull_viewcenter", img, translucent=True)
+dark_like_baseline("fiber_hull_viewcenter", img)
 inner = disc(W / 2, H / 2, 0.15 * H) & foot
 ends = np.zeros((H, W), bool)
 for p in ([bounds[0] + 6, center[1], center[2]], [bounds[1] - 6, center[1], center[2]]):
@@ -203,7 +200,7 @@ hd.FacingThreshold = 0.5
 hd.CutawaySmoothness = 0.2
 path, img = shot("viewvector")
 betest.compare_image(path, "fiber_hull_viewvector", tolerance=3.0, max_bad_fraction=0.02)
-dark_like_baseline("fiber_hull_viewvector", img, translucent=True)
+dark_like_baseline("fiber_hull_viewvector", img)
 core = disc(cx, cy, 25) & foot
 report("viewvector", red_in_core=red(img)[core].mean())
 betest.check(red(img)[core].mean() > 0.15, "no fibers where the hull faces the viewer")
@@ -245,7 +242,7 @@ hd.CutawayMode = "None"
 hd.IntersectionMarking = 1
 path, img = shot("intersection")
 betest.compare_image(path, "fiber_hull_intersection", tolerance=3.0, max_bad_fraction=0.02)
-dark_like_baseline("fiber_hull_intersection", img, translucent=True)
+dark_like_baseline("fiber_hull_intersection", img)
 blue = (img[..., 2] > 220) & (img[..., 1] > 160) & (img[..., 0] > 100) & (img[..., 0] < 190)
 report("intersection", light_blue_px=blue.sum())
 betest.check(blue.sum() > 100, "no light-blue overlap outline")
