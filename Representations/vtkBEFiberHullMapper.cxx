@@ -163,7 +163,13 @@ void vtkBEFiberHullMapper::SetSilhouettes(vtkBEFiberHullSilhouetteMapper* s)
 //------------------------------------------------------------------------------
 void vtkBEFiberHullMapper::Render(vtkRenderer* ren, vtkActor* act)
 {
-  if (this->Silhouettes && this->Silhouettes->RenderDeferred(ren, act, this))
+  if (this->Silhouettes && ren->GetSelector())
+  {
+    // a selection render cuts the folds as the screen does (the far wall's depth first), so
+    // a pick through a view cut hits what shows there
+    this->Silhouettes->PrepareSelection(ren, this);
+  }
+  else if (this->Silhouettes && this->Silhouettes->RenderDeferred(ren, act, this))
   {
     return;
   }

@@ -256,7 +256,8 @@ void vtkBEFiberHullMapperHelper::SetMapperShaderParameters(
   // (not in use, the sampler still gets a unit of its own, with a 1x1 texture: left at unit
   // 0 it could name a texture this very draw renders into, or clash with a sampler of
   // another type there)
-  vtkTextureObject* far = p->CutsFolds() && !ren->GetSelector() ? p->GetFarDepth() : nullptr;
+  // (drawn for selection renders too: vtkBEFiberHullSilhouetteMapper::PrepareSelection)
+  vtkTextureObject* far = p->CutsFolds() ? p->GetFarDepth() : nullptr;
   if (prog->IsUniformUsed("beFarDepth"))
   {
     vtkTextureObject* bound = far;

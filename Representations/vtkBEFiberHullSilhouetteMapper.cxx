@@ -89,6 +89,8 @@ vtkBEFiberHullSilhouetteMapper::vtkBEFiberHullSilhouetteMapper()
   for (vtkBEFiberHullMapper* m : { this->FarMapper.Get(), this->FarLODMapper.Get() })
   {
     m->SetScalarVisibility(0); // (no cutaway: the whole hull)
+    // (drawn during selection renders too, into its own target: no part in the selection)
+    m->SetPopulateSelectionSettings(0);
   }
   // only depth matters: no lighting work
   this->DepthActor->GetProperty()->SetLighting(false);
@@ -733,6 +735,17 @@ void vtkBEFiberHullSilhouetteMapper::DepthOnlyPass(vtkRenderer* ren,
     ostate->vtkglCullFace(static_cast<unsigned int>(cullMode));
   }
   ostate->PopFramebufferBindings();
+}
+
+//------------------------------------------------------------------------------
+void vtkBEFiberHullSilhouetteMapper::PrepareSelection(vtkRenderer* ren, vtkBEFiberHullMapper* mapper)
+{
+  if (mapper != this->HullMapper && mapper != this->HullLODMapper)
+  {
+    return;
+  }
+  this->SetFarDepth(nullptr);
+  this->RenderFarWall(ren, mapper);
 }
 
 //------------------------------------------------------------------------------

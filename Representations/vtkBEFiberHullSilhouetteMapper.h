@@ -132,6 +132,11 @@ public:
   /// second time, into a depth image of its own, as on the other routes.
   bool RenderDeferred(vtkRenderer* ren, vtkActor* act, vtkBEFiberHullMapper* mapper);
 
+  /// Before the hull mapper's draw in a hardware-selection render (the overlay actor, not
+  /// pickable, takes no part there): the far wall's depth for the view cuts that open folds,
+  /// so that a pick through the cut hits what the screen shows.
+  void PrepareSelection(vtkRenderer* ren, vtkBEFiberHullMapper* mapper);
+
   void Render(vtkRenderer* ren, vtkActor* act) override;
   double* GetBounds() override;
   using vtkMapper::GetBounds;

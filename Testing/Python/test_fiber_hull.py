@@ -596,6 +596,26 @@ for name, props, want, scale in [
     betest.check(near[2] > near[0] + 30, "%s: FarWallOnly off should show the near sphere's inner wall "
                  "(blue) at the centre, got %s" % (name, near.round()))
     betest.check(img_far.std() > 3.0, "%s: blank image" % name)
+# a pick through the cut hits what shows there: with FarWallOnly the far sphere's far wall
+# (y 5.6), without it the near sphere's inner wall (y 1); before selection renders drew the
+# far wall too, both picks hit the near sphere's inner wall
+for k, v in hard.items():
+    setattr(sd, k, v)
+for far_only, lo, hi in ((1, 5.0, 6.0), (0, 0.5, 1.5)):
+    sd.FarWallOnly = far_only
+    Render(fold_view)
+    SelectSurfaceCells(Rectangle=[W // 2 - 1, H // 2 - 1, W // 2 + 1, H // 2 + 1], View=fold_view)
+    picked = ExtractSelection(Input=fold)
+    got = betest.fetch(picked)
+    ys = [0.5 * (got.GetCell(i).GetBounds()[2] + got.GetCell(i).GetBounds()[3])
+          for i in range(got.GetNumberOfCells())]
+    report("fold, pick through the cut, FarWallOnly %d" % far_only, cells=len(ys),
+           y=float(np.mean(ys)) if ys else float("nan"))
+    betest.check(ys and all(lo < y < hi for y in ys),
+                 "FarWallOnly %d: the pick at the cut's centre hit cells at y %s, want %g..%g"
+                 % (far_only, [round(y, 2) for y in ys], lo, hi))
+    Delete(picked)
+    ClearSelection(fold)
 sd.FarWallOnly = 1
 Delete(fold_view)
 del fold_view
