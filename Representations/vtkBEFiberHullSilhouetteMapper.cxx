@@ -12,6 +12,7 @@
 #include "vtkObjectFactory.h"
 #include "vtkMatrix3x3.h"
 #include "vtkOpenGLCamera.h"
+#include "vtkOpenGLFXAAFilter.h"
 #include "vtkOpenGLFramebufferObject.h"
 #include "vtkInformation.h"
 #include "vtkOpenGLQuadHelper.h"
@@ -79,7 +80,8 @@ void vtkBEFiberHullSilhouetteMapper::GrownBox(const int rect[4], int x0, int y0,
 vtkBEFiberHullSilhouetteMapper::vtkBEFiberHullSilhouetteMapper()
 {
   this->SetScalarVisibility(0);
-  for (vtkBEFiberHullMapper* m : { this->DepthMapper.Get(), this->DepthLODMapper.Get() })
+  for (vtkBEFiberHullMapper* m : { this->DepthMapper.Get(), this->DepthLODMapper.Get(),
+         this->OwnMapper.Get(), this->OwnLODMapper.Get() })
   {
     m->SetScalarVisibility(0);
     m->SetAlphaCut(0.5);
@@ -87,6 +89,8 @@ vtkBEFiberHullSilhouetteMapper::vtkBEFiberHullSilhouetteMapper()
   for (vtkBEFiberHullMapper* m : { this->FarMapper.Get(), this->FarLODMapper.Get() })
   {
     m->SetScalarVisibility(0); // (no cutaway: the whole hull)
+    // (drawn during selection renders too, into its own target: no part in the selection)
+    m->SetPopulateSelectionSettings(0);
   }
   // only depth matters: no lighting work
   this->DepthActor->GetProperty()->SetLighting(false);
@@ -104,7 +108,8 @@ vtkBEFiberHullSilhouetteMapper::~vtkBEFiberHullSilhouetteMapper()
   for (vtkObject* o : { static_cast<vtkObject*>(this->DepthTexture),
          static_cast<vtkObject*>(this->FarFramebuffer), static_cast<vtkObject*>(this->FarTexture),
          static_cast<vtkObject*>(this->DeferFramebuffer),
-         static_cast<vtkObject*>(this->DeferDepth), static_cast<vtkObject*>(this->DeferColor) })
+         static_cast<vtkObject*>(this->DeferDepth), static_cast<vtkObject*>(this->DeferColor),
+         static_cast<vtkObject*>(this->OwnFramebuffer), static_cast<vtkObject*>(this->OwnTexture) })
   {
     if (o)
     {
@@ -140,6 +145,16 @@ void vtkBEFiberHullSilhouetteMapper::ReleaseGraphicsResources(vtkWindow* win)
   this->DepthLODMapper->ReleaseGraphicsResources(win);
   this->FarMapper->ReleaseGraphicsResources(win);
   this->FarLODMapper->ReleaseGraphicsResources(win);
+  this->OwnMapper->ReleaseGraphicsResources(win);
+  this->OwnLODMapper->ReleaseGraphicsResources(win);
+  if (this->OwnFramebuffer)
+  {
+    this->OwnFramebuffer->ReleaseGraphicsResources(win);
+  }
+  if (this->OwnTexture)
+  {
+    this->OwnTexture->ReleaseGraphicsResources(win);
+  }
   if (this->FarFramebuffer)
   {
     this->FarFramebuffer->ReleaseGraphicsResources(win);
@@ -171,6 +186,10 @@ void vtkBEFiberHullSilhouetteMapper::ReleaseGraphicsResources(vtkWindow* win)
   {
     this->Quad->ReleaseGraphicsResources(win);
     this->Quad.reset();
+  }
+  if (this->FXAA)
+  {
+    this->FXAA->ReleaseGraphicsResources();
   }
   this->Superclass::ReleaseGraphicsResources(win);
 }
@@ -287,6 +306,17 @@ void vtkBEFiberHullSilhouetteMapper::PrepareFrame(vtkRenderer* ren, vtkActor* se
   this->Ordered = ordered;
   blended = blended && ordered;
   this->Route = !wants ? 0 : (blended ? 1 : 2);
+  // VTK applies FXAA after the translucent pass, before the volumetric one, where the
+  // blended fragments are drawn: it would smooth the opaque image's hard edge where the cut
+  // begins (the hull missing behind its soft rim: fiber-colored specks along the rim) and
+  // leave the blended fragments out. On this route the renderer's FXAA waits for
+  // RenderBlended, which runs it over the finished image.
+  this->RestoreFXAA(ren);
+  if (this->Route == 1 && ren->GetUseFXAA())
+  {
+    ren->UseFXAAOff();
+    this->FXAAHeld = true;
+  }
   this->Pass = 0;
   this->SetFarDepth(nullptr); // (until this frame's far wall is drawn)
   // One hull draw for the hull and its silhouettes where the hull is opaque and whole here
@@ -321,7 +351,43 @@ void vtkBEFiberHullSilhouetteMapper::PrepareFrame(vtkRenderer* ren, vtkActor* se
 }
 
 //------------------------------------------------------------------------------
+void vtkBEFiberHullSilhouetteMapper::RestoreFXAA(vtkRenderer* ren)
+{
+  if (this->FXAAHeld)
+  {
+    ren->UseFXAAOn();
+    this->FXAAHeld = false;
+  }
+}
+
+//------------------------------------------------------------------------------
 bool vtkBEFiberHullSilhouetteMapper::RenderBlended(vtkRenderer* ren)
+{
+  const bool drawn = this->DrawBlended(ren);
+  if (this->FXAAHeld)
+  {
+    // the renderer's FXAA, held back by PrepareFrame, now over the image with the blended
+    // fragments (before the overlays, as VTK orders it)
+    auto* oren = vtkOpenGLRenderer::SafeDownCast(ren);
+    if (oren && !ren->GetSelector())
+    {
+      if (!this->FXAA)
+      {
+        this->FXAA = vtkSmartPointer<vtkOpenGLFXAAFilter>::New();
+      }
+      if (ren->GetFXAAOptions())
+      {
+        this->FXAA->UpdateConfiguration(ren->GetFXAAOptions());
+      }
+      this->FXAA->Execute(oren);
+    }
+    this->RestoreFXAA(ren);
+  }
+  return drawn;
+}
+
+//------------------------------------------------------------------------------
+bool vtkBEFiberHullSilhouetteMapper::DrawBlended(vtkRenderer* ren)
 {
   this->DeferArmed = false; // (the opaque pass is over; this draw is not the hull's own)
   if (this->Route != 1 || ren->GetSelector() || !this->HullActor || !this->HullMapper ||
@@ -610,7 +676,8 @@ bool vtkBEFiberHullSilhouetteMapper::RenderDeferred(
 void vtkBEFiberHullSilhouetteMapper::SetFarDepth(vtkTextureObject* t)
 {
   for (vtkBEFiberHullMapper* m : { this->HullMapper, this->HullLODMapper,
-         this->DepthMapper.Get(), this->DepthLODMapper.Get() })
+         this->DepthMapper.Get(), this->DepthLODMapper.Get(), this->OwnMapper.Get(),
+         this->OwnLODMapper.Get() })
   {
     if (m)
     {
@@ -622,7 +689,7 @@ void vtkBEFiberHullSilhouetteMapper::SetFarDepth(vtkTextureObject* t)
 //------------------------------------------------------------------------------
 void vtkBEFiberHullSilhouetteMapper::DepthOnlyPass(vtkRenderer* ren,
   vtkOpenGLFramebufferObject* fbo, int w, int h, const int box[4], unsigned int depthFunc,
-  double clearDepth, vtkBEFiberHullMapper* mapper)
+  double clearDepth, bool cullFront, vtkBEFiberHullMapper* mapper)
 {
   // With no color buffer bound and color writes off, the rasterizer needs none of the
   // shading (on llvmpipe the shader variant drops it), only the cutaways' discards.
@@ -640,6 +707,9 @@ void vtkBEFiberHullSilhouetteMapper::DepthOnlyPass(vtkRenderer* ren,
     vtkOpenGLState::ScopedglEnableDisable depthTest(ostate, GL_DEPTH_TEST);
     vtkOpenGLState::ScopedglEnableDisable blend(ostate, GL_BLEND);
     vtkOpenGLState::ScopedglEnableDisable scissorTest(ostate, GL_SCISSOR_TEST);
+    vtkOpenGLState::ScopedglEnableDisable cull(ostate, GL_CULL_FACE);
+    GLint cullMode = GL_BACK;
+    ostate->vtkglGetIntegerv(GL_CULL_FACE_MODE, &cullMode);
     ostate->vtkglViewport(0, 0, w, h);
     ostate->vtkglEnable(GL_SCISSOR_TEST);
     ostate->vtkglScissor(
@@ -649,12 +719,33 @@ void vtkBEFiberHullSilhouetteMapper::DepthOnlyPass(vtkRenderer* ren,
     ostate->vtkglEnable(GL_DEPTH_TEST);
     ostate->vtkglDepthFunc(depthFunc);
     ostate->vtkglDisable(GL_BLEND);
+    if (cullFront)
+    {
+      ostate->vtkglEnable(GL_CULL_FACE);
+      ostate->vtkglCullFace(GL_FRONT);
+    }
+    else
+    {
+      ostate->vtkglDisable(GL_CULL_FACE);
+    }
     ostate->vtkglClearDepth(clearDepth);
     ostate->vtkglClear(GL_DEPTH_BUFFER_BIT);
     ostate->vtkglClearDepth(1.0);
     mapper->Render(ren, this->DepthActor);
+    ostate->vtkglCullFace(static_cast<unsigned int>(cullMode));
   }
   ostate->PopFramebufferBindings();
+}
+
+//------------------------------------------------------------------------------
+void vtkBEFiberHullSilhouetteMapper::PrepareSelection(vtkRenderer* ren, vtkBEFiberHullMapper* mapper)
+{
+  if (mapper != this->HullMapper && mapper != this->HullLODMapper)
+  {
+    return;
+  }
+  this->SetFarDepth(nullptr);
+  this->RenderFarWall(ren, mapper);
 }
 
 //------------------------------------------------------------------------------
@@ -719,8 +810,18 @@ void vtkBEFiberHullSilhouetteMapper::RenderFarWall(
       box[k + 2] = std::min(box[k + 2], static_cast<int>(std::ceil(c + r)));
     }
   }
-  // the farthest fragment wins (cleared to the near plane)
-  this->DepthOnlyPass(ren, this->FarFramebuffer, w, h, box, GL_GREATER, 0.0, far);
+  // the farthest back face wins (cleared to the near plane): the far wall is the inner side
+  // of the hull's far half, a back face on a closed hull; culling the front faces halves the
+  // pass
+  const bool timing = SilhouetteTiming();
+  const auto t0 = Mark(timing);
+  this->DepthOnlyPass(ren, this->FarFramebuffer, w, h, box, GL_GREATER, 0.0, true, far);
+  if (timing)
+  {
+    const auto t1 = Mark(true);
+    std::fprintf(stderr, "[beSilhouette] far-wall pass %.3f ms\n",
+      std::chrono::duration<double, std::milli>(t1 - t0).count());
+  }
   this->SetFarDepth(this->FarTexture);
 }
 
@@ -788,11 +889,51 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
 
   // 1. the hull's depth, cutaways applied, into a depth-only framebuffer
   const int box[4] = { dx0, dy0, dx1, dy1 };
-  this->DepthOnlyPass(ren, this->Framebuffer, w, h, box, GL_LEQUAL, 1.0, depth);
+  this->DepthOnlyPass(ren, this->Framebuffer, w, h, box, GL_LEQUAL, 1.0, false, depth);
+  // 1b. split across ranks: this rank's own piece too, so that each line is drawn by the
+  // rank that holds the surface it belongs to (the nearer side of the depth jump). Every rank
+  // finds the same lines in the whole hull's depth; drawn by all, a line would come with each
+  // rank's image, and where the ranks' images are blended in visibility order without depth
+  // (ordered compositing, for translucent geometry) a line from a rank in front covered what
+  // another rank draws nearer (fibers in front of the hull).
+  vtkTextureObject* own = nullptr;
+  vtkDataObject* piece = source->GetInputDataObject(0, 0);
+  if (data != piece)
+  {
+    vtkBEFiberHullMapper* ownMapper = lod ? this->OwnLODMapper.Get() : this->OwnMapper.Get();
+    if (ownMapper->GetInputDataObject(0, 0) != piece)
+    {
+      ownMapper->SetInputDataObject(piece);
+    }
+    ownMapper->CopyHullSettings(source);
+    if (ownMapper->GetCompositeDataDisplayAttributes() != source->GetCompositeDataDisplayAttributes())
+    {
+      ownMapper->SetCompositeDataDisplayAttributes(source->GetCompositeDataDisplayAttributes());
+    }
+    EnsureTarget(win, this->OwnFramebuffer, this->OwnTexture, nullptr, w, h);
+    if (piece)
+    {
+      this->DepthOnlyPass(ren, this->OwnFramebuffer, w, h, box, GL_LEQUAL, 1.0, false, ownMapper);
+    }
+    else
+    {
+      // (no piece here: nothing of the hull is this rank's; cleared to the background)
+      ostate->PushFramebufferBindings();
+      this->OwnFramebuffer->Bind();
+      vtkOpenGLState::ScopedglDepthMask depthMask(ostate);
+      vtkOpenGLState::ScopedglEnableDisable scissorTest(ostate, GL_SCISSOR_TEST);
+      ostate->vtkglDisable(GL_SCISSOR_TEST);
+      ostate->vtkglDepthMask(GL_TRUE);
+      ostate->vtkglClearDepth(1.0);
+      ostate->vtkglClear(GL_DEPTH_BUFFER_BIT);
+      ostate->PopFramebufferBindings();
+    }
+    own = this->OwnTexture;
+  }
 
   const auto t1 = Mark(timing);
   // 2. the edge pass over the hull's rectangle
-  if (this->EdgePass(ren, this->DepthTexture, nullptr, rect))
+  if (this->EdgePass(ren, this->DepthTexture, nullptr, rect, own))
   {
     this->Pass = 1;
   }
@@ -806,8 +947,8 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
 }
 
 //------------------------------------------------------------------------------
-bool vtkBEFiberHullSilhouetteMapper::EdgePass(
-  vtkRenderer* ren, vtkTextureObject* depthTex, vtkTextureObject* colorTex, const int rect[4])
+bool vtkBEFiberHullSilhouetteMapper::EdgePass(vtkRenderer* ren, vtkTextureObject* depthTex,
+  vtkTextureObject* colorTex, const int rect[4], vtkTextureObject* ownTex)
 {
   vtkOpenGLRenderWindow* win = static_cast<vtkOpenGLRenderWindow*>(ren->GetRenderWindow());
   vtkOpenGLState* ostate = win->GetState();
@@ -835,6 +976,12 @@ bool vtkBEFiberHullSilhouetteMapper::EdgePass(
   prog->SetUniformi(
     "beHullColor", colorTex ? colorTex->GetTextureUnit() : depthTex->GetTextureUnit());
   prog->SetUniformi("beComposite", colorTex ? 1 : 0);
+  if (ownTex)
+  {
+    ownTex->Activate();
+  }
+  prog->SetUniformi("beOwnDepth", ownTex ? ownTex->GetTextureUnit() : depthTex->GetTextureUnit());
+  prog->SetUniformi("beOwnOn", ownTex ? 1 : 0);
   prog->SetUniformf("beWidth", static_cast<float>(this->Width));
   float color[3] = { static_cast<float>(this->Color[0]), static_cast<float>(this->Color[1]),
     static_cast<float>(this->Color[2]) };
@@ -864,6 +1011,10 @@ bool vtkBEFiberHullSilhouetteMapper::EdgePass(
   if (colorTex)
   {
     colorTex->Deactivate();
+  }
+  if (ownTex)
+  {
+    ownTex->Deactivate();
   }
   depthTex->Deactivate();
   return true;

@@ -12,6 +12,10 @@
  *     where the linearised depth jumps (against the background or by more than
  *     DepthThreshold relative to a neighbour up to Width pixels away) in Color, writing the
  *     nearer depth, so fibers in front of the hull hide the line and fibers behind do not.
+ * With the hull split across rendering ranks, step 1 draws the whole hull (every rank finds
+ * the same lines) and then this rank's piece alone; step 2 keeps the lines whose nearer side
+ * lies on that piece, so each line comes with one rank's image (ordered compositing blends
+ * the ranks' images without depth).
  * Both passes are scissored to that rectangle (the depth pass a line width more, for the
  * edge pass's neighbours).
  * Nothing is drawn during hardware selection or with Width 0. Width, Color and DepthThreshold
@@ -23,6 +27,7 @@
 #include "BundleExplorerRepresentationsModule.h" // for export macro
 #include "vtkMapper.h"
 #include "vtkNew.h" // for vtkNew
+#include "vtkSmartPointer.h" // for vtkSmartPointer
 
 #include <memory> // for std::unique_ptr
 
@@ -31,6 +36,7 @@ class vtkDataObject;
 class vtkBEFiberHullMapper;
 class vtkMatrix4x4;
 class vtkOpenGLFramebufferObject;
+class vtkOpenGLFXAAFilter;
 class vtkOpenGLQuadHelper;
 class vtkOpenGLRenderWindow;
 class vtkOpenGLState;
@@ -94,6 +100,9 @@ public:
   /// PrepareFrame decides (called by vtkBEFiberHullOverlayActor in the opaque stage, before
   /// the hull actor renders). AlwaysDepthPeel forces the second route; Distributed (the
   /// hull is split across rendering ranks) too.
+  /// On the blended route PrepareFrame also holds back the renderer's FXAA (VTK runs it
+  /// before the volumetric pass, where RenderBlended draws), and RenderBlended runs it after
+  /// the blended fragments, with the renderer's FXAA options.
   void PrepareFrame(vtkRenderer* ren, vtkActor* self);
   bool RenderBlended(vtkRenderer* ren);
   void SetAlwaysDepthPeel(bool on) { this->AlwaysDepthPeel = on; }
@@ -123,6 +132,11 @@ public:
   /// second time, into a depth image of its own, as on the other routes.
   bool RenderDeferred(vtkRenderer* ren, vtkActor* act, vtkBEFiberHullMapper* mapper);
 
+  /// Before the hull mapper's draw in a hardware-selection render (the overlay actor, not
+  /// pickable, takes no part there): the far wall's depth for the view cuts that open folds,
+  /// so that a pick through the cut hits what the screen shows.
+  void PrepareSelection(vtkRenderer* ren, vtkBEFiberHullMapper* mapper);
+
   void Render(vtkRenderer* ren, vtkActor* act) override;
   double* GetBounds() override;
   using vtkMapper::GetBounds;
@@ -150,6 +164,11 @@ protected:
   vtkNew<vtkBEFiberHullMapper> DepthMapper;
   vtkNew<vtkBEFiberHullMapper> DepthLODMapper;
   vtkNew<vtkActor> DepthActor;
+  // split across ranks: this rank's piece alone, into OwnTexture (which lines are its own)
+  vtkNew<vtkBEFiberHullMapper> OwnMapper;
+  vtkNew<vtkBEFiberHullMapper> OwnLODMapper;
+  vtkOpenGLFramebufferObject* OwnFramebuffer = nullptr;
+  vtkTextureObject* OwnTexture = nullptr;
   // and with these, farthest first, into the far-wall depth texture (view cuts on folds)
   vtkNew<vtkBEFiberHullMapper> FarMapper;
   vtkNew<vtkBEFiberHullMapper> FarLODMapper;
@@ -179,9 +198,11 @@ protected:
     vtkTextureObject*& depth, vtkTextureObject** color, int w, int h);
 
   /// The pass over rect (window pixels) that draws the silhouettes found in depth, and
-  /// with color given the hull's own pixels from color and depth.
+  /// with color given the hull's own pixels from color and depth; with own given (this
+  /// rank's piece's depth, the hull split across ranks) only the lines whose nearer side
+  /// lies on this rank's piece.
   bool EdgePass(vtkRenderer* ren, vtkTextureObject* depth, vtkTextureObject* color,
-    const int rect[4]);
+    const int rect[4], vtkTextureObject* own = nullptr);
 
   /// rect (window pixels) grown by the line width plus a pixel, in the w x h target's pixels
   /// (x0, y0: the viewport's origin), clamped to it.
@@ -189,12 +210,14 @@ protected:
     int& by1) const;
 
   /// Draws mapper (with DepthActor) into fbo's depth only: viewport (0, 0, w, h), the box
-  /// (x0, y0, x1, y1, in its pixels) cleared to clearDepth, then drawn with depthFunc.
+  /// (x0, y0, x1, y1, in its pixels) cleared to clearDepth, then drawn with depthFunc; with
+  /// cullFront only the back faces (else every face).
   void DepthOnlyPass(vtkRenderer* ren, vtkOpenGLFramebufferObject* fbo, int w, int h,
-    const int box[4], unsigned int depthFunc, double clearDepth, vtkBEFiberHullMapper* mapper);
+    const int box[4], unsigned int depthFunc, double clearDepth, bool cullFront,
+    vtkBEFiberHullMapper* mapper);
 
   /// For hulls whose view cut opens folds too (vtkBEFiberHullMapper::CutsFolds): draws the
-  /// hull's farthest depth into FarTexture and hands it to the hull's mappers for this frame.
+  /// hull's farthest depth (of its back faces) into FarTexture and hands it to the hull's mappers for this frame.
   void RenderFarWall(vtkRenderer* ren, vtkBEFiberHullMapper* source);
 
   /// The four hull mappers that draw with this frame's far-wall depth.
@@ -210,6 +233,12 @@ protected:
   vtkTextureObject* DeferColor = nullptr;
   std::unique_ptr<vtkOpenGLQuadHelper> Quad;
   bool DeferArmed = false;
+  // the renderer's FXAA, held back for this frame on the blended route (see PrepareFrame)
+  bool FXAAHeld = false;
+  vtkSmartPointer<vtkOpenGLFXAAFilter> FXAA;
+  void RestoreFXAA(vtkRenderer* ren);
+  /// RenderBlended's draw; false when nothing was drawn.
+  bool DrawBlended(vtkRenderer* ren);
   bool Ordered = false; // this mapper's actor renders before the hull's
   int Pass = 0;
 

@@ -92,17 +92,14 @@ def shot(name):
     return path, betest.read_png(path)[::-1]  # the PNG reader's row 0 is the bottom
 
 
-def dark_like_baseline(name, img, translucent=False):
+def dark_like_baseline(name, img):
     """The silhouettes' dark pixels match the baseline's in number (a false line along a rank
-    split or a missing contour changes it by far more than rendering noise). Known limitation:
-    with 2 ranks, a translucent hull split between them shows stray silhouette pieces through
-    its see-through parts (ordered compositing blends the ranks' images without depth), so
-    there the count is only reported."""
+    split or a missing contour changes it by far more than rendering noise; so do lines that
+    a rank in front draws over what another rank holds nearer, when the ranks' images of a
+    translucent hull are blended in visibility order without depth)."""
     base = betest.read_png(os.path.join(betest.BASELINES, name + ".png"))
     nb, nc = int((base.max(axis=2) < 50).sum()), int((img.max(axis=2) < 50).sum())
     print("%s: %d dark pixels, baseline %d" % (name, nc, nb), flush=True)
-    if translucent and mode == "mpi":
-        return
     betest.check(abs(nc - nb) <= 0.05 * nb + 20, "%s: %d dark pixels, baseline %d" % (name, nc, nb))
 
 
@@ -175,7 +172,7 @@ hd.CutawayRadius = 0.2
 hd.CutawaySmoothness = 0.3
 path, img = shot("viewcenter")
 betest.compare_image(path, "fiber_hull_viewcenter", tolerance=3.0, max_bad_fraction=0.02)
-dark_like_baseline("fiber_hull_viewcenter", img, translucent=True)
+dark_like_baseline("fiber_hull_viewcenter", img)
 inner = disc(W / 2, H / 2, 0.15 * H) & foot
 ends = np.zeros((H, W), bool)
 for p in ([bounds[0] + 6, center[1], center[2]], [bounds[1] - 6, center[1], center[2]]):
@@ -203,7 +200,7 @@ hd.FacingThreshold = 0.5
 hd.CutawaySmoothness = 0.2
 path, img = shot("viewvector")
 betest.compare_image(path, "fiber_hull_viewvector", tolerance=3.0, max_bad_fraction=0.02)
-dark_like_baseline("fiber_hull_viewvector", img, translucent=True)
+dark_like_baseline("fiber_hull_viewvector", img)
 core = disc(cx, cy, 25) & foot
 report("viewvector", red_in_core=red(img)[core].mean())
 betest.check(red(img)[core].mean() > 0.15, "no fibers where the hull faces the viewer")
@@ -245,7 +242,7 @@ hd.CutawayMode = "None"
 hd.IntersectionMarking = 1
 path, img = shot("intersection")
 betest.compare_image(path, "fiber_hull_intersection", tolerance=3.0, max_bad_fraction=0.02)
-dark_like_baseline("fiber_hull_intersection", img, translucent=True)
+dark_like_baseline("fiber_hull_intersection", img)
 blue = (img[..., 2] > 220) & (img[..., 1] > 160) & (img[..., 0] > 100) & (img[..., 0] < 190)
 report("intersection", light_blue_px=blue.sum())
 betest.check(blue.sum() > 100, "no light-blue overlap outline")
@@ -265,6 +262,7 @@ def route():
     return hd.GetProperty("TranslucencyRoute").GetData()
 
 
+view.UseFXAA = 1  # (the images below are smoothed; see the check)
 setups = [("viewcenter", dict(CutawayMode="ViewCenter", CutawayRadius=0.2, CutawaySmoothness=0.3)),
           ("viewvector", dict(CutawayMode="ViewVector", FacingThreshold=0.5, CutawaySmoothness=0.2)),
           ("marker_faint", dict(CutawayMode="Marker", MarkerPosition=top, MarkerRadius=8, CutawayOpacity=0.3)),
@@ -279,13 +277,19 @@ for name, props in setups:
         routes[peel] = route() if local else None
     diff = np.abs(imgs[0] - imgs[1])
     bad = float((diff.max(axis=2) > 40).mean())
-    report("blended vs depth peeling, " + name, mean_abs_diff=diff.mean(), px_over_40=bad)
+    bad20 = float((diff.max(axis=2) > 20).mean())
+    report("blended vs depth peeling, " + name, mean_abs_diff=diff.mean(), px_over_40=bad,
+           px_over_20=bad20)
     if local:
         betest.check(routes[0] == 1 and routes[1] == 2,
                      "%s: routes %s (want 1 blended, 2 with AlwaysDepthPeel)" % (name, routes))
-    betest.check(diff.mean() < 1.0 and bad < 0.01,
-                 "%s: blended route differs from depth peeling: mean %.3f, %.4f of pixels over 40"
-                 % (name, diff.mean(), bad))
+    # (FXAA on, as ParaView's default here: VTK runs it before the pass that draws the
+    # blended fragments, which therefore runs it again itself; without that, fiber-colored
+    # specks along the view-centre cut's rim, 0.16% of the pixels over 20, and a view-vector
+    # mean difference of 0.41)
+    betest.check(diff.mean() < 0.1 and bad20 < 2e-4,
+                 "%s: blended route differs from depth peeling: mean %.3f, %.5f of pixels over 20"
+                 % (name, diff.mean(), bad20))
     betest.check(imgs[0].std() > 3.0, "%s: blank image" % name)
     hd.AlwaysDepthPeel = 0
     hd.CutawayOpacity = 0.0
@@ -323,7 +327,7 @@ for peel in (0, 1):
 hd.AlwaysDepthPeel = 0
 diff = np.abs(moved[0] - moved[1])
 report("moved hull, blended vs depth peeling", mean_abs_diff=diff.mean(), hull=hullish(moved[0]).mean())
-betest.check(diff.mean() < 1.0 and hullish(moved[0]).mean() > 0.05,
+betest.check(diff.mean() < 0.1 and hullish(moved[0]).mean() > 0.05,
              "moved hull: blended differs from depth peeling (mean %.3f) or no hull (%.3f)"
              % (diff.mean(), hullish(moved[0]).mean()))
 hd.Position = [0.0, 0.0, 0.0]
@@ -592,6 +596,26 @@ for name, props, want, scale in [
     betest.check(near[2] > near[0] + 30, "%s: FarWallOnly off should show the near sphere's inner wall "
                  "(blue) at the centre, got %s" % (name, near.round()))
     betest.check(img_far.std() > 3.0, "%s: blank image" % name)
+# a pick through the cut hits what shows there: with FarWallOnly the far sphere's far wall
+# (y 5.6), without it the near sphere's inner wall (y 1); before selection renders drew the
+# far wall too, both picks hit the near sphere's inner wall
+for k, v in hard.items():
+    setattr(sd, k, v)
+for far_only, lo, hi in ((1, 5.0, 6.0), (0, 0.5, 1.5)):
+    sd.FarWallOnly = far_only
+    Render(fold_view)
+    SelectSurfaceCells(Rectangle=[W // 2 - 1, H // 2 - 1, W // 2 + 1, H // 2 + 1], View=fold_view)
+    picked = ExtractSelection(Input=fold)
+    got = betest.fetch(picked)
+    ys = [0.5 * (got.GetCell(i).GetBounds()[2] + got.GetCell(i).GetBounds()[3])
+          for i in range(got.GetNumberOfCells())]
+    report("fold, pick through the cut, FarWallOnly %d" % far_only, cells=len(ys),
+           y=float(np.mean(ys)) if ys else float("nan"))
+    betest.check(ys and all(lo < y < hi for y in ys),
+                 "FarWallOnly %d: the pick at the cut's centre hit cells at y %s, want %g..%g"
+                 % (far_only, [round(y, 2) for y in ys], lo, hi))
+    Delete(picked)
+    ClearSelection(fold)
 sd.FarWallOnly = 1
 Delete(fold_view)
 del fold_view
