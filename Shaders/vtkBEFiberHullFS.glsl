@@ -71,7 +71,7 @@ uniform float beOverlapWidth;   // pixels
   if (beFarOn != 0 && !gl_FrontFacing && (beMode == 2 || beMode == 3))
   {
     ivec2 q = clamp(ivec2(gl_FragCoord.xy + beFarOffset), ivec2(0), textureSize(beFarDepth, 0) - 1);
-    beCutWall = gl_FragCoord.z < texelFetch(beFarDepth, q, 0).r - 1e-5;
+    beCutWall = gl_FragCoord.z < texelFetch(beFarDepth, q, 0).r - 1e-6;
   }
   if (beMode == 1)
   {

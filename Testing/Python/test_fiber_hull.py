@@ -617,6 +617,46 @@ for far_only, lo, hi in ((1, 5.0, 6.0), (0, 0.5, 1.5)):
     Delete(picked)
     ClearSelection(fold)
 sd.FarWallOnly = 1
+Hide(fold, fold_view)
+
+# a close-up: the camera inside the data's bounds (a speck behind it), so ParaView puts the
+# near plane at a thousandth of the far one, where window depth is nearly flat far away; a
+# small sphere (blue) inside the big one, its far side 0.04 in front of the big one's far
+# wall (red). With FarWallOnly the far wall shows at the centre. (Folds were cut where they
+# lay over 1e-5 in window depth in front of the far wall: here 4e-6, so the small sphere's
+# inner wall stayed. The far wall's own fragments match the far depth exactly, measured on
+# the phantom hull and these spheres, so the margin is 1e-6.)
+def tagged(src, tag):
+    return Calculator(Input=src, ResultArrayName="Tag", Function="%d" % tag)
+
+
+close = AppendGeometry(Input=[tagged(Sphere(Center=[0, 4, 0], Radius=1.6, ThetaResolution=64, PhiResolution=64), 0),
+                              tagged(Sphere(Center=[0, 5.26, 0], Radius=0.3, ThetaResolution=32, PhiResolution=32), 1),
+                              tagged(Sphere(Center=[0, -40, 0], Radius=0.2), 0)])
+cd_ = Show(close, fold_view)
+cd_.SetRepresentationType("Fiber Hull")
+ColorBy(cd_, ("POINTS", "Tag"))
+tag_lut = GetColorTransferFunction("Tag")
+tag_lut.ColorSpace = "RGB"
+tag_lut.RGBPoints = [0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0]
+cd_.SilhouetteWidth = 0
+for k, v in hard.items():
+    setattr(cd_, k, v)
+for far_only in (1, 0):
+    cd_.FarWallOnly = far_only
+    Render(fold_view)
+    path = os.path.join(betest.OUTPUT, "fiber_hull_fold_closeup_%d_%s.png" % (far_only, mode))
+    SaveScreenshot(path, fold_view, ImageResolution=[W, H])
+    img = betest.read_png(path)[::-1].astype(float)
+    c = img[H // 2 - 2:H // 2 + 3, W // 2 - 2:W // 2 + 3].reshape(-1, img.shape[2])[:, :3].mean(axis=0)
+    rng = fold_view.GetActiveCamera().GetClippingRange()
+    report("fold close-up, FarWallOnly %d" % far_only, near=rng[0], far=rng[1], r=c[0], b=c[2])
+    if far_only:
+        betest.check(c[0] > c[2] + 30, "close-up: FarWallOnly should show the far wall (red) at the centre, got %s"
+                     % c.round())
+    else:
+        betest.check(c[2] > c[0] + 30, "close-up: FarWallOnly off should show the small sphere's inner wall "
+                     "(blue), got %s" % c.round())
 Delete(fold_view)
 del fold_view
 
