@@ -141,41 +141,22 @@ double* vtkBEFiberHullSilhouetteMapper::GetBounds()
 //------------------------------------------------------------------------------
 void vtkBEFiberHullSilhouetteMapper::ReleaseGraphicsResources(vtkWindow* win)
 {
-  this->DepthMapper->ReleaseGraphicsResources(win);
-  this->DepthLODMapper->ReleaseGraphicsResources(win);
-  this->FarMapper->ReleaseGraphicsResources(win);
-  this->FarLODMapper->ReleaseGraphicsResources(win);
-  this->OwnMapper->ReleaseGraphicsResources(win);
-  this->OwnLODMapper->ReleaseGraphicsResources(win);
-  if (this->OwnFramebuffer)
+  for (vtkBEFiberHullMapper* m : { this->DepthMapper.Get(), this->DepthLODMapper.Get(),
+         this->FarMapper.Get(), this->FarLODMapper.Get(), this->OwnMapper.Get(),
+         this->OwnLODMapper.Get() })
   {
-    this->OwnFramebuffer->ReleaseGraphicsResources(win);
+    m->ReleaseGraphicsResources(win);
   }
-  if (this->OwnTexture)
+  for (vtkOpenGLFramebufferObject* f :
+    { this->Framebuffer, this->FarFramebuffer, this->OwnFramebuffer, this->DeferFramebuffer })
   {
-    this->OwnTexture->ReleaseGraphicsResources(win);
+    if (f)
+    {
+      f->ReleaseGraphicsResources(win);
+    }
   }
-  if (this->FarFramebuffer)
-  {
-    this->FarFramebuffer->ReleaseGraphicsResources(win);
-  }
-  if (this->FarTexture)
-  {
-    this->FarTexture->ReleaseGraphicsResources(win);
-  }
-  if (this->Framebuffer)
-  {
-    this->Framebuffer->ReleaseGraphicsResources(win);
-  }
-  if (this->DepthTexture)
-  {
-    this->DepthTexture->ReleaseGraphicsResources(win);
-  }
-  if (this->DeferFramebuffer)
-  {
-    this->DeferFramebuffer->ReleaseGraphicsResources(win);
-  }
-  for (vtkTextureObject* t : { this->DeferDepth, this->DeferColor })
+  for (vtkTextureObject* t : { this->DepthTexture, this->FarTexture, this->OwnTexture,
+         this->DeferDepth, this->DeferColor })
   {
     if (t)
     {

@@ -546,13 +546,21 @@ if hasattr(fold_view, "UseColorPaletteForBackground"):
 spheres = AppendGeometry(Input=[Sphere(Center=[0, 0, 0], Radius=1.0, ThetaResolution=48, PhiResolution=48),
                                 Sphere(Center=[0, 4, 0], Radius=1.6, ThetaResolution=48, PhiResolution=48)])
 fold = Elevation(Input=spheres, LowPoint=[0, -1, 0], HighPoint=[0, 5.6, 0])
-sd = Show(fold, fold_view)
-sd.SetRepresentationType("Fiber Hull")
-ColorBy(sd, ("POINTS", "Elevation"))
-lut = GetColorTransferFunction("Elevation")
-lut.ColorSpace = "RGB"
-lut.RGBPoints = [0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 0.0, 0.0]
-sd.SilhouetteWidth = 1.5
+
+
+def two_color_hull(src, array, rgb0, rgb1, width):
+    """src as a Fiber Hull in fold_view, colored by point array from rgb0 (0) to rgb1 (1)."""
+    d = Show(src, fold_view)
+    d.SetRepresentationType("Fiber Hull")
+    ColorBy(d, ("POINTS", array))
+    lut = GetColorTransferFunction(array)
+    lut.ColorSpace = "RGB"
+    lut.RGBPoints = [0.0] + list(rgb0) + [1.0] + list(rgb1)
+    d.SilhouetteWidth = width
+    return d
+
+
+sd = two_color_hull(fold, "Elevation", (0, 0, 1), (1, 0, 0), 1.5)
 fold_view.CameraPosition = [0, -12, 0]
 fold_view.CameraFocalPoint = [0, 4, 0]
 fold_view.CameraViewUp = [0, 0, 1]
@@ -633,13 +641,7 @@ def tagged(src, tag):
 close = AppendGeometry(Input=[tagged(Sphere(Center=[0, 4, 0], Radius=1.6, ThetaResolution=64, PhiResolution=64), 0),
                               tagged(Sphere(Center=[0, 5.26, 0], Radius=0.3, ThetaResolution=32, PhiResolution=32), 1),
                               tagged(Sphere(Center=[0, -40, 0], Radius=0.2), 0)])
-cd_ = Show(close, fold_view)
-cd_.SetRepresentationType("Fiber Hull")
-ColorBy(cd_, ("POINTS", "Tag"))
-tag_lut = GetColorTransferFunction("Tag")
-tag_lut.ColorSpace = "RGB"
-tag_lut.RGBPoints = [0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0]
-cd_.SilhouetteWidth = 0
+cd_ = two_color_hull(close, "Tag", (1, 0, 0), (0, 0, 1), 0)
 for k, v in hard.items():
     setattr(cd_, k, v)
 for far_only in (1, 0):
