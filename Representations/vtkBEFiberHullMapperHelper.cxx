@@ -132,7 +132,10 @@ void vtkBEFiberHullMapperHelper::ReplaceShaderValues(
   this->Superclass::ReplaceShaderValues(shaders, ren, act);
 
   FS = shaders[vtkShader::Fragment]->GetSource();
-  static const std::regex normalDecl("vec3 normalVC\\s*[=;]");
+  // VTK 9.2 declares its view-space normal in main() as normalVCVSOutput: the interpolated
+  // point normals where the data has them, the facet's from derivatives where not (the
+  // view-vector cut then uses its own facet normal)
+  static const std::regex normalDecl("vec3 normalVCVSOutput\\s*=");
   if (std::regex_search(FS, normalDecl))
   {
     vtkShaderProgram::Substitute(FS, "//BE_NORMALVC", "#define BE_NORMALVC");
@@ -220,17 +223,37 @@ void vtkBEFiberHullMapperHelper::SetMapperShaderParameters(
   setf("beOverlapOpacity", p->GetIntersectionOpacity());
   setf("beOverlapWidth", p->GetIntersectionWidth());
 
-  // The outline band in world units may not grow past a small part of the data (fwidth
-  // explodes where the surface turns away).
+  // The outline bands may not grow past a small part of the hull (fwidth explodes where the
+  // surface turns away): the plane's in view units, so of the hull as the actor places it
+  // (Scale), the overlap's in the data's own units (the Overlap array's).
   double b[6];
   p->GetBounds(b);
   double diag = 0.0;
+  double placedDiag = 0.0;
   if (b[1] >= b[0])
   {
     diag = std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) +
       (b[5] - b[4]) * (b[5] - b[4]));
+    vtkMatrix4x4* m = act->GetMatrix();
+    double lo[3] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
+    double hi[3] = { -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX };
+    for (int c = 0; c < 8; ++c)
+    {
+      const double in[4] = { b[c & 1], b[2 + ((c >> 1) & 1)], b[4 + ((c >> 2) & 1)], 1.0 };
+      double out[4];
+      m->MultiplyPoint(in, out);
+      for (int k = 0; k < 3; ++k)
+      {
+        const double v = out[3] != 0.0 ? out[k] / out[3] : out[k];
+        lo[k] = std::min(lo[k], v);
+        hi[k] = std::max(hi[k], v);
+      }
+    }
+    placedDiag = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+      (hi[2] - lo[2]) * (hi[2] - lo[2]));
   }
-  setf("bePlaneMaxWorld", diag > 0.0 ? 0.02 * diag : 1.0);
+  setf("bePlaneMaxWorld", placedDiag > 0.0 ? 0.02 * placedDiag : 1.0);
+  setf("beOverlapMax", diag > 0.0 ? 0.02 * diag : 1.0);
 
   // Pixels of the whole image (tile-aware), relative to whatever viewport is current (the
   // window's, or the silhouette pass's own texture).

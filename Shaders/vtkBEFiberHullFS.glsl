@@ -19,7 +19,7 @@ uniform float beFacingSmooth;
 uniform vec4 bePlaneVC;         // plane (unit normal, offset) in view coordinates
 uniform vec3 bePlaneColor;
 uniform float bePlaneWidth;     // pixels
-uniform float bePlaneMaxWorld;  // cap of the outline band in world units
+uniform float bePlaneMaxWorld;  // cap of the outline band, view units (the placed hull's size)
 uniform float beCutOpacity;
 uniform float beAlphaCut;       // drop fragments fainter than this (silhouette depth pass)
 uniform int beDither;           // screen-door instead of blended partial opacity
@@ -34,6 +34,7 @@ uniform int beMarkOverlap;
 uniform vec3 beOverlapColor;
 uniform float beOverlapOpacity;
 uniform float beOverlapWidth;   // pixels
+uniform float beOverlapMax;     // cap of its band, data units (the Overlap array's)
 //BE::UniformFlow
   // derivatives before any discard, and only for the mode that needs them (a branch on a
   // uniform is uniform control flow, so the derivatives stay defined)
@@ -44,11 +45,13 @@ uniform float beOverlapWidth;   // pixels
     bePlaneDist = dot(bePlaneVC.xyz, beVertexVC.xyz) + bePlaneVC.w;
     bePlaneFw = fwidth(bePlaneDist);
   }
+#ifndef BE_NORMALVC
   vec3 beFaceN = vec3(0.0, 0.0, 1.0);
   if (beMode == 3)
   {
     beFaceN = normalize(cross(dFdx(beVertexVC.xyz), dFdy(beVertexVC.xyz)));
   }
+#endif
 #ifdef BE_OVERLAP
   float beOv = beOverlapV;
   float beOvFw = 0.0;
@@ -101,7 +104,9 @@ uniform float beOverlapWidth;   // pixels
 #ifdef BE_OVERLAP
   if (beMarkOverlap != 0 && beOverlapV < 1e19)
   {
-    float band = beOverlapWidth * beOvFw;
+    // (capped like the plane's outline: where the surface turns away fwidth explodes, and
+    // the band would reach far from the outline, specks along the contour)
+    float band = min(beOverlapWidth * beOvFw, beOverlapMax);
     if (abs(beOv) < band && beKeep > 0.0)
     {
       beEdge = 2;
@@ -126,7 +131,7 @@ uniform float beOverlapWidth;   // pixels
       // the outer side of the hull only (normals point outward): the inner wall seen through
       // the see-through part stays opaque
 #ifdef BE_NORMALVC
-      vec3 beN = normalize(normalVC);
+      vec3 beN = normalize(normalVCVSOutput); // (VTK's: interpolated point normals)
 #else
       vec3 beN = beFaceN;
 #endif

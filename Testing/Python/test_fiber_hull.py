@@ -662,6 +662,121 @@ for far_only in (1, 0):
 Delete(fold_view)
 del fold_view
 
+# --- 11. other surfaces, placed hulls ----------------------------------------------------------
+other_view = CreateRenderView()
+other_view.ViewSize = [W, H]
+other_view.OrientationAxesVisibility = 0
+other_view.Background = [1, 1, 1]
+if hasattr(other_view, "UseColorPaletteForBackground"):
+    other_view.UseColorPaletteForBackground = 0
+
+
+def other_shot(name):
+    Render(other_view)
+    path = os.path.join(betest.OUTPUT, "fiber_hull_other_%s_%s.png" % (name, mode))
+    SaveScreenshot(path, other_view, ImageResolution=[W, H])
+    return betest.read_png(path)[::-1].astype(float)
+
+
+# The view-vector cut follows the surface's point normals (the paper: vertex normal . view
+# vector), so on a sphere it opens a disc whose rim is a circle in the image; without point
+# normals each facet decides by its own normal and the rim steps from facet to facet. (The
+# cut took the facet normal in both cases before: VTK names its normal normalVCVSOutput.)
+globe = Sphere(Radius=10, ThetaResolution=48, PhiResolution=48)
+bare = PassArrays(Input=globe, PointDataArrays=[], CellDataArrays=[])
+core = Sphere(Radius=9.4, ThetaResolution=96, PhiResolution=96)
+cdp = Show(core, other_view)
+cdp.ColorArrayName = ["POINTS", ""]
+cdp.AmbientColor = cdp.DiffuseColor = [0.9, 0.05, 0.05]
+cdp.Ambient, cdp.Diffuse = 0.7, 0.3
+dist, threshold = 60.0, 0.8
+other_view.CameraPosition = [0, -dist, 0]
+other_view.CameraFocalPoint = [0, 0, 0]
+other_view.CameraViewUp = [0, 0, 1]
+other_view.CameraViewAngle = 30
+# the rim in the image: the point of the sphere where |n.v| falls to the threshold
+th = np.linspace(0, math.pi / 2, 20001)
+pts = np.stack([10 * np.sin(th), -10 * np.cos(th)], 1)
+to_eye = np.array([0, -dist]) - pts
+to_eye /= np.linalg.norm(to_eye, axis=1)[:, None]
+i = int(np.nonzero(np.abs((pts / 10 * to_eye).sum(1)) < threshold)[0][0])
+ideal = pts[i, 0] / ((dist + pts[i, 1]) * math.tan(math.radians(15))) * H / 2
+rims = {}
+for name, src in (("normals", globe), ("facets", bare)):
+    gd = Show(src, other_view)
+    gd.SetRepresentationType("Fiber Hull")
+    gd.ColorArrayName = ["POINTS", ""]
+    gd.AmbientColor = gd.DiffuseColor = list(HULL)
+    gd.SilhouetteWidth = 0
+    gd.CutawayMode, gd.FacingThreshold, gd.CutawaySmoothness = "ViewVector", threshold, 0.0
+    yy, xx = np.nonzero(red(other_shot("viewvector_sphere_" + name)))
+    Hide(src, other_view)
+    ang = np.arctan2(yy - H / 2, xx - W / 2)
+    rad = np.hypot(yy - H / 2, xx - W / 2)
+    edges = np.linspace(-math.pi, math.pi, 181)
+    rims[name] = np.array([rad[(ang >= a) & (ang < b)].max() if ((ang >= a) & (ang < b)).any() else 0.0
+                           for a, b in zip(edges[:-1], edges[1:])])
+    report("view vector on a sphere, " + name, rim_mean=rims[name].mean(), rim_std=rims[name].std(), ideal=ideal)
+betest.check(abs(rims["normals"].mean() - ideal) < 2.0 and rims["normals"].std() < 1.5,
+             "view vector with point normals: rim radius %.1f +- %.2f px, want the circle %.1f"
+             % (rims["normals"].mean(), rims["normals"].std(), ideal))
+betest.check(rims["facets"].std() > 2 * rims["normals"].std(),
+             "view vector without point normals: the rim should step with the facets (%.2f px against %.2f)"
+             % (rims["facets"].std(), rims["normals"].std()))
+Hide(core, other_view)
+
+# The plane's outline keeps its width on a hull the display scales (Scale 10, the camera ten
+# times farther: the same picture); its cap came from the unscaled bounds (370 yellow pixels
+# against 1489 at Scale 1 in a 600 px view).
+pd_ = Show(marked, other_view)
+pd_.SetRepresentationType("Fiber Hull")
+pd_.ColorArrayName = ["POINTS", ""]
+pd_.AmbientColor = pd_.DiffuseColor = list(HULL)
+pd_.CutawayMode = "Plane"
+pd_.PlaneNormal = [1, -0.6, 0.3]
+outline = {}
+for k in (1.0, 10.0):
+    pd_.Scale = [k, k, k]
+    pd_.PlaneOrigin = [k * x for x in center]
+    other_view.CameraFocalPoint = [k * x for x in center]
+    other_view.CameraPosition = [k * (center[0] + 15), k * (center[1] - 110), k * (center[2] + 80)]
+    img = other_shot("plane_scale%g" % k)
+    outline[k] = int(((img[..., 0] > 200) & (img[..., 1] > 200) & (img[..., 2] < 80)).sum())
+report("plane outline, yellow pixels", scale_1=outline[1.0], scale_10=outline[10.0])
+betest.check(outline[1.0] > 100 and abs(outline[10.0] - outline[1.0]) < 0.1 * outline[1.0],
+             "plane outline on a hull scaled 10x: %d yellow pixels against %d unscaled"
+             % (outline[10.0], outline[1.0]))
+Hide(marked, other_view)
+
+# The overlap's outline band stays at the outline where the surface turns away: a sphere whose
+# Overlap is x + 0.2 (the outline a circle at x = -0.2). Without a cap on the band, fwidth
+# grew along the contour and put outline-colored specks there, far from the outline.
+ov = Calculator(Input=Sphere(Radius=1, ThetaResolution=64, PhiResolution=64), ResultArrayName="Overlap",
+                Function="coordsX+0.2")
+od = Show(ov, other_view)
+od.SetRepresentationType("Fiber Hull")
+od.ColorArrayName = ["POINTS", ""]
+od.AmbientColor = od.DiffuseColor = list(HULL)
+od.IntersectionMarking = 1
+other_view.CameraPosition = [0.6, -4, 2]
+other_view.CameraFocalPoint = [0, 0, 0]
+other_view.CameraViewUp = [0, 0, 1]
+img = other_shot("overlap_limb")
+band = (np.abs(img[..., 0] - 140) < 25) & (np.abs(img[..., 1] - 204) < 25) & (img[..., 2] > 230)
+cols = np.nonzero(band[H // 2 - 20:H // 2 + 20].any(axis=0))[0]
+betest.check(cols.size > 0, "overlap on a sphere: no outline")
+if cols.size:
+    # (left of it the overlap is translucent, its silhouette dropped: nothing dark or blue
+    # there; with the old band 45 such pixels, light-blue dots ringed by silhouettes)
+    line = float(np.median(cols))
+    speck = (img[..., 2] - img[..., 0] > 50) | (img[..., :3].max(axis=2) < 100)
+    stray = int(speck[:, :max(0, int(line) - 25)].sum())
+    report("overlap outline on a sphere", outline_column=line, stray_pixels=stray)
+    betest.check(stray <= 3, "overlap outline: %d blue or dark pixels more than 25 px left of the "
+                 "outline (column %.0f): specks along the contour" % (stray, line))
+Delete(other_view)
+del other_view
+
 # Views first, then the pipeline, so nothing outlives the session (an IO-library array that
 # lived into static destruction crashed pvpython at exit).
 for v in list(GetViews()):
