@@ -593,5 +593,95 @@
         </ExposedProperties>
       </SubProxy>
     </Extension>
+
+    <!-- Fiber Hull on unstructured grids (a hull thresholded, or read from a .vtu): the same
+         subproxy and panel as for surfaces above (proxy XML has no include, so it is repeated) -->
+    <Extension name="UnstructuredGridRepresentation">
+      <Documentation>Adds "Fiber Hull" to the representation types of unstructured grids (their outer surface).</Documentation>
+      <RepresentationType subproxy="FiberHullRepresentation" text="Fiber Hull" subtype="Surface" />
+      <SubProxy>
+        <Proxy name="FiberHullRepresentation" proxygroup="representations"
+               proxyname="BEFiberHullRepresentation" />
+        <LinkProperties>
+          <Property name="DummyInput" with_property="Input" />
+        </LinkProperties>
+        <ShareProperties subproxy="SurfaceRepresentation">
+          <Exception name="Input" />
+          <Exception name="Visibility" />
+          <Exception name="Representation" />
+        </ShareProperties>
+        <ExposedProperties>
+          <PropertyGroup label="Fiber Hull">
+            <Property name="CutawayMode" />
+            <Property name="CutawayOpacity" />
+            <Property name="DitheredTransparency" />
+            <Property name="FarWallOnly" panel_visibility="advanced" />
+            <Property name="AlwaysDepthPeel" panel_visibility="advanced" />
+            <Property name="SilhouetteWidth" />
+            <Property name="SilhouetteColor" />
+            <Property name="SilhouetteDepthThreshold" panel_visibility="advanced" />
+            <Hints>
+              <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                       property="Representation" value="Fiber Hull" />
+            </Hints>
+          </PropertyGroup>
+          <PropertyGroup label="Hull Marker" panel_widget="BEHullMarker">
+            <Property function="WorldPosition" name="MarkerPosition" />
+            <Hints>
+              <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                       property="Representation" value="Fiber Hull" />
+            </Hints>
+          </PropertyGroup>
+          <PropertyGroup label="Hull Marker Radius">
+            <Property name="MarkerRadius" />
+            <Hints>
+              <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                       property="Representation" value="Fiber Hull" />
+            </Hints>
+          </PropertyGroup>
+          <PropertyGroup label="Hull View Cutaway">
+            <Property name="CutawayRadius" />
+            <Property name="CutawaySmoothness" />
+            <Property name="FacingThreshold" />
+            <Hints>
+              <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                       property="Representation" value="Fiber Hull" />
+            </Hints>
+          </PropertyGroup>
+          <PropertyGroup label="Hull Cutting Plane" panel_widget="InteractivePlane">
+            <Property function="Origin" name="PlaneOrigin" />
+            <Property function="Normal" name="PlaneNormal" />
+            <Property function="Input" name="DummyInput" />
+            <Hints>
+              <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                       property="Representation" value="Fiber Hull" />
+            </Hints>
+          </PropertyGroup>
+          <PropertyGroup label="Hull Plane Outline">
+            <Property name="PlaneOutlineColor" />
+            <Property name="PlaneOutlineWidth" />
+            <Hints>
+              <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                       property="Representation" value="Fiber Hull" />
+            </Hints>
+          </PropertyGroup>
+          <PropertyGroup label="Hull Intersection Marking">
+            <Property name="IntersectionMarking" />
+            <Property name="OverlapArrayName" panel_visibility="advanced" />
+            <Property name="IntersectionOpacity" />
+            <Property name="IntersectionColor" />
+            <Property name="IntersectionWidth" />
+            <Hints>
+              <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                       property="Representation" value="Fiber Hull" />
+            </Hints>
+          </PropertyGroup>
+          <Property name="ShaderBuilds" panel_visibility="never" />
+          <Property name="BufferBuilds" panel_visibility="never" />
+          <Property name="TranslucencyRoute" panel_visibility="never" />
+          <Property name="SilhouettePass" panel_visibility="never" />
+        </ExposedProperties>
+      </SubProxy>
+    </Extension>
   </ProxyGroup>
 </ServerManagerConfiguration>

@@ -774,6 +774,29 @@ if cols.size:
     report("overlap outline on a sphere", outline_column=line, stray_pixels=stray)
     betest.check(stray <= 3, "overlap outline: %d blue or dark pixels more than 25 px left of the "
                  "outline (column %.0f): specks along the contour" % (stray, line))
+# An unstructured grid (a hull thresholded, or read from a .vtu) is a Fiber Hull too: its
+# outer surface, cut like the surface's (the type was offered for surfaces only).
+grid = Tetrahedralize(Input=globe)
+grid.UpdatePipeline()
+betest.check(grid.GetDataInformation().GetDataSetTypeAsString() == "vtkUnstructuredGrid",
+             "Tetrahedralize did not give an unstructured grid")
+Show(core, other_view)
+gd = Show(grid, other_view)
+gd.SetRepresentationType("Fiber Hull")
+betest.check(gd.GetProperty("Representation").GetData() == "Fiber Hull",
+             "an unstructured grid cannot be shown as Fiber Hull")
+gd.ColorArrayName = ["POINTS", ""]
+gd.AmbientColor = gd.DiffuseColor = list(HULL)
+gd.CutawayMode, gd.CutawayRadius, gd.CutawaySmoothness = "ViewCenter", 0.2, 0.0
+other_view.CameraPosition = [0, -dist, 0]
+other_view.CameraFocalPoint = [0, 0, 0]
+other_view.CameraViewUp = [0, 0, 1]
+img = other_shot("grid_viewcenter")
+inside, outside = disc(W // 2, H // 2, 0.15 * H), ~disc(W // 2, H // 2, 0.24 * H) & disc(W // 2, H // 2, 0.29 * H)
+report("unstructured grid, view centre", red_in=red(img)[inside].mean(), hull_out=hullish(img)[outside].mean())
+betest.check(red(img)[inside].mean() > 0.9 and hullish(img)[outside].mean() > 0.9,
+             "unstructured grid as Fiber Hull: the cut should show the red core inside the circle "
+             "and the hull around it")
 Delete(other_view)
 del other_view
 
