@@ -438,8 +438,9 @@
         <DoubleRangeDomain name="range" min="0.0001" max="1" />
         <Documentation>
           Relative depth jump per pixel that counts as a silhouette inside the hull (folds,
-          cut rims); the contour against the background is always drawn. Smaller values find
-          more edges. Default 0.02.
+          cut rims): the step to a nearer neighbour, beyond what the surface's own slope gives
+          there; the contour against the background is always drawn. Smaller values find
+          more edges (down to creases). Default 0.02.
         </Documentation>
       </DoubleVectorProperty>
 

@@ -74,13 +74,28 @@ void main()
     float dist = k == 0 ? beWidth : 0.5 * beWidth;
     ivec2 at;
     float dn = beRingMin(vec2(size), top, dist, at);
-    // hull there (nearer than here), and here background or a jump larger than a slanted
-    // surface gives
-    if (dn < 1.0 && dn < dc && (dc >= 1.0 || lc - beLinear(dn) > beThreshold * lc * dist) &&
-      dn < nearest)
+    // hull there (nearer than here), and here background or a jump: a step up to the
+    // neighbour beyond the threshold, and beyond what the surface's own slope gives, read on
+    // the opposite side (a smooth slanted surface rises as much towards the neighbour as it
+    // falls away from it on the other side; only a discontinuity does not; twice the slope,
+    // so that a curved surface's change of slope is not taken for one). Without that second
+    // test any threshold below the slope of a surface turned away marked the whole surface.
+    if (dn < 1.0 && dn < dc && dn < nearest)
     {
-      nearest = dn;
-      nearAt = at;
+      bool jump = dc >= 1.0;
+      if (!jump)
+      {
+        float rise = lc - beLinear(dn);
+        float limit = beThreshold * lc * dist;
+        float dop = texelFetch(beDepth, clamp(2 * p - at, ivec2(0), top), 0).r;
+        float slope = dop < 1.0 ? max(beLinear(dop) - lc, 0.0) : 0.0;
+        jump = rise > limit && rise - slope > limit && rise > 2.0 * slope;
+      }
+      if (jump)
+      {
+        nearest = dn;
+        nearAt = at;
+      }
     }
   }
   // split across ranks: the line is this rank's where its nearer side is this rank's surface

@@ -725,6 +725,28 @@ betest.check(rims["facets"].std() > 2 * rims["normals"].std(),
              % (rims["facets"].std(), rims["normals"].std()))
 Hide(core, other_view)
 
+# The silhouette threshold down to its domain's minimum marks contours and jumps, not smooth
+# surfaces: the edge test also asks for a jump beyond the surface's own slope (read on the
+# opposite side). Judged by the slope alone, a sphere at 0.0001 turned all black (91060 of
+# 92k pixels at 400 px), as every surface steeper than the threshold per pixel.
+sil = {}
+gd = Show(globe, other_view)
+gd.SetRepresentationType("Fiber Hull")
+gd.ColorArrayName = ["POINTS", ""]
+gd.AmbientColor = gd.DiffuseColor = list(HULL)
+gd.SilhouetteWidth = 1.5
+gd.CutawayMode = "None"
+for t in (0.02, 0.0001):
+    gd.SilhouetteDepthThreshold = t
+    img = other_shot("sphere_threshold_%g" % t)
+    sil[t] = int((img[..., :3].max(axis=2) < 50).sum())
+report("sphere silhouettes, dark pixels", threshold_0_02=sil[0.02], threshold_0_0001=sil[0.0001],
+       centre=img[H // 2, W // 2, 2])
+betest.check(sil[0.02] > 100 and sil[0.0001] < 3 * sil[0.02] + 200 and img[H // 2, W // 2, 2] > 100,
+             "sphere at SilhouetteDepthThreshold 0.0001: %d dark pixels against %d at 0.02 (centre %s)"
+             % (sil[0.0001], sil[0.02], img[H // 2, W // 2, :3]))
+Hide(globe, other_view)
+
 # The plane's outline keeps its width on a hull the display scales (Scale 10, the camera ten
 # times farther: the same picture); its cap came from the unscaled bounds (370 yellow pixels
 # against 1489 at Scale 1 in a 600 px view).
