@@ -537,12 +537,7 @@ if mode == "builtin":
 # (red); with FarWallOnly off the near sphere's inner wall stays (blue). For the view-centre
 # cut, hard-edged (opaque route, one hull draw) and soft (blended route), and the view-vector
 # cut.
-fold_view = CreateRenderView()
-fold_view.ViewSize = [W, H]
-fold_view.OrientationAxesVisibility = 0
-fold_view.Background = [1, 1, 1]
-if hasattr(fold_view, "UseColorPaletteForBackground"):
-    fold_view.UseColorPaletteForBackground = 0
+fold_view = betest.plain_view([1, 1, 1], [W, H])
 spheres = AppendGeometry(Input=[Sphere(Center=[0, 0, 0], Radius=1.0, ThetaResolution=48, PhiResolution=48),
                                 Sphere(Center=[0, 4, 0], Radius=1.6, ThetaResolution=48, PhiResolution=48)])
 fold = Elevation(Input=spheres, LowPoint=[0, -1, 0], HighPoint=[0, 5.6, 0])
@@ -663,12 +658,7 @@ Delete(fold_view)
 del fold_view
 
 # --- 11. other surfaces, placed hulls ----------------------------------------------------------
-other_view = CreateRenderView()
-other_view.ViewSize = [W, H]
-other_view.OrientationAxesVisibility = 0
-other_view.Background = [1, 1, 1]
-if hasattr(other_view, "UseColorPaletteForBackground"):
-    other_view.UseColorPaletteForBackground = 0
+other_view = betest.plain_view([1, 1, 1], [W, H])
 
 
 def other_shot(name):
