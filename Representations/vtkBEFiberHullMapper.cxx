@@ -3,7 +3,15 @@
 #include "vtkBEFiberHullMapperHelper.h"
 #include "vtkBEFiberHullSilhouetteMapper.h"
 
+#include "vtkActor.h"
+#include "vtkCellArray.h"
+#include "vtkCellArrayIterator.h"
+#include "vtkCompositeDataIterator.h"
+#include "vtkCompositeDataSet.h"
+#include "vtkMatrix4x4.h"
 #include "vtkObjectFactory.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
 #include "vtkTextureObject.h"
 #include "vtkOpenGLRenderWindow.h"
 #include "vtkOpenGLState.h"
@@ -13,6 +21,7 @@
 #include <algorithm>
 
 #include <cmath>
+#include <vector>
 
 //------------------------------------------------------------------------------
 vtkStandardNewMacro(vtkBEFiberHullMapper);
@@ -140,6 +149,123 @@ void vtkBEFiberHullMapper::ViewCenterCircle(
   center[1] = 0.5 * (vp[1] + vp[3]) * full[1];
   const double shortSide = std::min((vp[2] - vp[0]) * full[0], (vp[3] - vp[1]) * full[1]);
   radius = this->CutawayRadius * shortSide;
+}
+
+//------------------------------------------------------------------------------
+namespace
+{
+// The polygons' and strips' triangles of every polydata in d (a leaf of a composite too).
+template <typename F>
+void ForEachTriangle(vtkDataObject* d, F&& f)
+{
+  std::vector<vtkPolyData*> leaves;
+  if (auto* pd = vtkPolyData::SafeDownCast(d))
+  {
+    leaves.push_back(pd);
+  }
+  else if (auto* cd = vtkCompositeDataSet::SafeDownCast(d))
+  {
+    vtkSmartPointer<vtkCompositeDataIterator> it;
+    it.TakeReference(cd->NewIterator());
+    for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+    {
+      if (auto* leaf = vtkPolyData::SafeDownCast(it->GetCurrentDataObject()))
+      {
+        leaves.push_back(leaf);
+      }
+    }
+  }
+  for (vtkPolyData* pd : leaves)
+  {
+    vtkPoints* pts = pd->GetPoints();
+    if (!pts)
+    {
+      continue;
+    }
+    double a[3], b[3], c[3];
+    vtkIdType n;
+    const vtkIdType* ids;
+    auto polys = vtk::TakeSmartPointer(pd->GetPolys()->NewIterator());
+    for (polys->GoToFirstCell(); !polys->IsDoneWithTraversal(); polys->GoToNextCell())
+    {
+      polys->GetCurrentCell(n, ids);
+      for (vtkIdType k = 1; k + 1 < n; ++k) // (a fan)
+      {
+        pts->GetPoint(ids[0], a);
+        pts->GetPoint(ids[k], b);
+        pts->GetPoint(ids[k + 1], c);
+        f(a, b, c);
+      }
+    }
+    auto strips = vtk::TakeSmartPointer(pd->GetStrips()->NewIterator());
+    for (strips->GoToFirstCell(); !strips->IsDoneWithTraversal(); strips->GoToNextCell())
+    {
+      strips->GetCurrentCell(n, ids);
+      for (vtkIdType k = 0; k + 2 < n; ++k) // (every other triangle of a strip turns back)
+      {
+        pts->GetPoint(ids[k], a);
+        pts->GetPoint(ids[k % 2 ? k + 2 : k + 1], b);
+        pts->GetPoint(ids[k % 2 ? k + 1 : k + 2], c);
+        f(a, b, c);
+      }
+    }
+  }
+}
+}
+
+//------------------------------------------------------------------------------
+int vtkBEFiberHullMapper::DataOrientation()
+{
+  vtkDataObject* d = this->OrientationData ? this->OrientationData.Get() : this->GetInputDataObject(0, 0);
+  if (!d)
+  {
+    return 1;
+  }
+  if (d == this->OrientedData.Get() && d->GetMTime() == this->OrientedTime)
+  {
+    return this->Orientation;
+  }
+  // The signed volume against two points, the bounds' corners: a closed surface encloses the
+  // same volume from anywhere, an open one does not (then it counts as outward).
+  double lo[3] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
+  double hi[3] = { -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX };
+  ForEachTriangle(d, [&](const double* a, const double* b, const double* c) {
+    for (const double* p : { a, b, c })
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        lo[k] = std::min(lo[k], p[k]);
+        hi[k] = std::max(hi[k], p[k]);
+      }
+    }
+  });
+  double vol[2] = { 0.0, 0.0 };
+  double scale = 0.0; // (the sum of the terms' sizes: what rounding is relative to)
+  ForEachTriangle(d, [&](const double* a, const double* b, const double* c) {
+    for (int r = 0; r < 2; ++r)
+    {
+      const double* o = r ? hi : lo;
+      const double u[3] = { a[0] - o[0], a[1] - o[1], a[2] - o[2] };
+      const double v[3] = { b[0] - o[0], b[1] - o[1], b[2] - o[2] };
+      const double w[3] = { c[0] - o[0], c[1] - o[1], c[2] - o[2] };
+      const double t = u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) +
+        u[2] * (v[0] * w[1] - v[1] * w[0]);
+      vol[r] += t;
+      scale += std::abs(t);
+    }
+  });
+  const bool closed = std::abs(vol[0] - vol[1]) <= 1e-6 * scale;
+  this->Orientation = closed && vol[0] < 0.0 ? -1 : 1;
+  this->OrientedData = d;
+  this->OrientedTime = d->GetMTime();
+  return this->Orientation;
+}
+
+//------------------------------------------------------------------------------
+bool vtkBEFiberHullMapper::OuterWallBackFacing(vtkActor* act)
+{
+  const bool mirrored = act && act->GetMatrix()->Determinant() < 0.0;
+  return (this->DataOrientation() < 0) != mirrored;
 }
 
 //------------------------------------------------------------------------------

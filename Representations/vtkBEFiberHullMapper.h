@@ -36,6 +36,7 @@
 #include "BundleExplorerRepresentationsModule.h" // for export macro
 #include "vtkCompositePolyDataMapper2.h"
 
+#include "vtkDataObject.h"   // for the orientation's data
 #include "vtkSmartPointer.h" // for the far-wall depth
 #include "vtkWeakPointer.h"  // for the silhouette mapper
 
@@ -202,6 +203,18 @@ public:
   vtkTextureObject* GetFarDepth() const;
   ///@}
 
+  ///@{
+  /// Whether the hull's outer wall shows as back faces: a closed surface wound inward (its
+  /// signed volume is negative), or an outward one that the actor's matrix mirrors (negative
+  /// determinant). The view cuts act on the outer wall, and the far-wall pass and the blended
+  /// route's wall order follow it. An open surface (its signed volume depends on the point it
+  /// is taken from) counts as outward. The data that decides is OrientationData where set
+  /// (the whole hull, where this mapper draws one rank's piece of it), else the input;
+  /// computed again only when that data changes.
+  bool OuterWallBackFacing(vtkActor* act);
+  void SetOrientationData(vtkDataObject* d) { this->OrientationData = d; }
+  ///@}
+
   /// True when the current settings can make back faces (the inner wall) partly
   /// transparent too, not only the outer wall (marker and plane cuts with a cutaway
   /// opacity, intersection marking).
@@ -286,6 +299,12 @@ protected:
   vtkWeakPointer<vtkBEFiberHullSilhouetteMapper> Silhouettes;
   bool FarWallOnly = true;
   vtkSmartPointer<vtkTextureObject> FarDepth;
+  vtkWeakPointer<vtkDataObject> OrientationData;
+  // the last data whose orientation was computed, its MTime, and the result (-1 inward)
+  vtkWeakPointer<vtkDataObject> OrientedData;
+  vtkMTimeType OrientedTime = 0;
+  int Orientation = 1;
+  int DataOrientation();
 
 private:
   vtkBEFiberHullMapper(const vtkBEFiberHullMapper&) = delete;

@@ -208,6 +208,7 @@ void vtkBEFiberHullMapperHelper::SetMapperShaderParameters(
   };
 
   seti("beMode", p->GetCutawayMode());
+  seti("beInward", p->OuterWallBackFacing(act) ? 1 : 0);
   setf("beMarkerRadius", p->GetMarkerRadius());
   setf("beFacing", p->GetFacingThreshold());
   setf("beFacingSmooth", p->GetCutawaySmoothness());

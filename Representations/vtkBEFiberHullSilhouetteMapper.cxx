@@ -300,6 +300,12 @@ void vtkBEFiberHullSilhouetteMapper::PrepareFrame(vtkRenderer* ren, vtkActor* se
   }
   this->Pass = 0;
   this->SetFarDepth(nullptr); // (until this frame's far wall is drawn)
+  // which way the hull is wound is decided on the whole hull: a rank's piece is open
+  this->HullMapper->SetOrientationData(this->Distributed ? this->WholeHull : nullptr);
+  if (this->HullLODMapper)
+  {
+    this->HullLODMapper->SetOrientationData(this->Distributed ? this->WholeHullLOD : nullptr);
+  }
   // One hull draw for the hull and its silhouettes where the hull is opaque and whole here
   // (see RenderDeferred). Not on the blended route: there the silhouettes follow what is
   // seen of the partly transparent fragments too (the depth pass keeps those over half
@@ -451,17 +457,19 @@ bool vtkBEFiberHullSilhouetteMapper::DrawBlended(vtkRenderer* ren)
     ostate->vtkglScissor(box[0], box[1], box[2], box[3]);
   }
   source->SetRenderLayer(vtkBEFiberHullMapper::TRANSLUCENT_ONLY);
-  // back to front: the inner wall (back faces) where it can be partly transparent, then
-  // the outer wall
+  // back to front: the inner wall (back faces; front faces of an inward-wound or mirrored
+  // hull) where it can be partly transparent, then the outer wall
   // (and neither wall the property culls)
-  if (source->BackFacesCanBeTranslucent() && !prop->GetBackfaceCulling())
+  const bool flip = source->OuterWallBackFacing(actor);
+  if (source->BackFacesCanBeTranslucent() &&
+    !(flip ? prop->GetFrontfaceCulling() : prop->GetBackfaceCulling()))
   {
-    ostate->vtkglCullFace(GL_FRONT);
+    ostate->vtkglCullFace(flip ? GL_BACK : GL_FRONT);
     source->Render(ren, actor);
   }
-  if (!prop->GetFrontfaceCulling())
+  if (!(flip ? prop->GetBackfaceCulling() : prop->GetFrontfaceCulling()))
   {
-    ostate->vtkglCullFace(GL_BACK);
+    ostate->vtkglCullFace(flip ? GL_FRONT : GL_BACK);
     source->Render(ren, actor);
   }
   ostate->vtkglCullFace(static_cast<unsigned int>(cullMode));
@@ -670,7 +678,7 @@ void vtkBEFiberHullSilhouetteMapper::SetFarDepth(vtkTextureObject* t)
 //------------------------------------------------------------------------------
 void vtkBEFiberHullSilhouetteMapper::DepthOnlyPass(vtkRenderer* ren,
   vtkOpenGLFramebufferObject* fbo, int w, int h, const int box[4], unsigned int depthFunc,
-  double clearDepth, bool cullFront, vtkBEFiberHullMapper* mapper)
+  double clearDepth, unsigned int cullFace, vtkBEFiberHullMapper* mapper)
 {
   // With no color buffer bound and color writes off, the rasterizer needs none of the
   // shading (on llvmpipe the shader variant drops it), only the cutaways' discards.
@@ -700,10 +708,10 @@ void vtkBEFiberHullSilhouetteMapper::DepthOnlyPass(vtkRenderer* ren,
     ostate->vtkglEnable(GL_DEPTH_TEST);
     ostate->vtkglDepthFunc(depthFunc);
     ostate->vtkglDisable(GL_BLEND);
-    if (cullFront)
+    if (cullFace)
     {
       ostate->vtkglEnable(GL_CULL_FACE);
-      ostate->vtkglCullFace(GL_FRONT);
+      ostate->vtkglCullFace(cullFace);
     }
     else
     {
@@ -796,7 +804,10 @@ void vtkBEFiberHullSilhouetteMapper::RenderFarWall(
   // pass
   const bool timing = SilhouetteTiming();
   const auto t0 = Mark(timing);
-  this->DepthOnlyPass(ren, this->FarFramebuffer, w, h, box, GL_GREATER, 0.0, true, far);
+  // (the outer wall's faces culled: the front faces, or the back ones of an inward-wound
+  // or mirrored hull)
+  const unsigned int outer = far->OuterWallBackFacing(this->DepthActor) ? GL_BACK : GL_FRONT;
+  this->DepthOnlyPass(ren, this->FarFramebuffer, w, h, box, GL_GREATER, 0.0, outer, far);
   if (timing)
   {
     const auto t1 = Mark(true);
@@ -870,7 +881,7 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
 
   // 1. the hull's depth, cutaways applied, into a depth-only framebuffer
   const int box[4] = { dx0, dy0, dx1, dy1 };
-  this->DepthOnlyPass(ren, this->Framebuffer, w, h, box, GL_LEQUAL, 1.0, false, depth);
+  this->DepthOnlyPass(ren, this->Framebuffer, w, h, box, GL_LEQUAL, 1.0, 0, depth);
   // 1b. split across ranks: this rank's own piece too, so that each line is drawn by the
   // rank that holds the surface it belongs to (the nearer side of the depth jump). Every rank
   // finds the same lines in the whole hull's depth; drawn by all, a line would come with each
@@ -887,6 +898,7 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
       ownMapper->SetInputDataObject(piece);
     }
     ownMapper->CopyHullSettings(source);
+    ownMapper->SetOrientationData(data);
     if (ownMapper->GetCompositeDataDisplayAttributes() != source->GetCompositeDataDisplayAttributes())
     {
       ownMapper->SetCompositeDataDisplayAttributes(source->GetCompositeDataDisplayAttributes());
@@ -894,7 +906,7 @@ void vtkBEFiberHullSilhouetteMapper::Render(vtkRenderer* ren, vtkActor* vtkNotUs
     EnsureTarget(win, this->OwnFramebuffer, this->OwnTexture, nullptr, w, h);
     if (piece)
     {
-      this->DepthOnlyPass(ren, this->OwnFramebuffer, w, h, box, GL_LEQUAL, 1.0, false, ownMapper);
+      this->DepthOnlyPass(ren, this->OwnFramebuffer, w, h, box, GL_LEQUAL, 1.0, 0, ownMapper);
     }
     else
     {

@@ -210,14 +210,14 @@ protected:
     int& by1) const;
 
   /// Draws mapper (with DepthActor) into fbo's depth only: viewport (0, 0, w, h), the box
-  /// (x0, y0, x1, y1, in its pixels) cleared to clearDepth, then drawn with depthFunc; with
-  /// cullFront only the back faces (else every face).
+  /// (x0, y0, x1, y1, in its pixels) cleared to clearDepth, then drawn with depthFunc; the
+  /// faces cullFace names (GL_FRONT or GL_BACK) culled, none for 0.
   void DepthOnlyPass(vtkRenderer* ren, vtkOpenGLFramebufferObject* fbo, int w, int h,
-    const int box[4], unsigned int depthFunc, double clearDepth, bool cullFront,
+    const int box[4], unsigned int depthFunc, double clearDepth, unsigned int cullFace,
     vtkBEFiberHullMapper* mapper);
 
   /// For hulls whose view cut opens folds too (vtkBEFiberHullMapper::CutsFolds): draws the
-  /// hull's farthest depth (of its back faces) into FarTexture and hands it to the hull's mappers for this frame.
+  /// hull's farthest depth (of its inner wall's faces) into FarTexture and hands it to the hull's mappers for this frame.
   void RenderFarWall(vtkRenderer* ren, vtkBEFiberHullMapper* source);
 
   /// The four hull mappers that draw with this frame's far-wall depth.

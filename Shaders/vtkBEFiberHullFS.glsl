@@ -8,6 +8,7 @@ in vec4 beVertexVC;
 in float beOverlapV;
 #endif
 uniform int beMode;             // 0 none, 1 marker, 2 view centre, 3 view vector, 4 plane
+uniform int beInward;           // the outer wall shows as back faces (inward-wound, mirrored)
 uniform vec3 beMarkerVC;        // marker centre, view coordinates
 uniform float beMarkerRadius;   // world units
 uniform vec2 beFragOffset;      // gl_FragCoord.xy + offset = pixel of the whole image
@@ -70,8 +71,9 @@ uniform float beOverlapMax;     // cap of its band, data units (the Overlap arra
   // CutawayOpacity: they lie behind the outer wall's fade, and the blended route then still
   // draws the outer wall alone. (The far depth's texels outside the hull's, or the view
   // circle's, square are stale; nothing there is cut.)
-  bool beCutWall = gl_FrontFacing;
-  if (beFarOn != 0 && !gl_FrontFacing && (beMode == 2 || beMode == 3))
+  bool beOuter = gl_FrontFacing != (beInward != 0); // (a fragment of the outer wall)
+  bool beCutWall = beOuter;
+  if (beFarOn != 0 && !beOuter && (beMode == 2 || beMode == 3))
   {
     ivec2 q = clamp(ivec2(gl_FragCoord.xy + beFarOffset), ivec2(0), textureSize(beFarDepth, 0) - 1);
     beCutWall = gl_FragCoord.z < texelFetch(beFarDepth, q, 0).r - 1e-6;
@@ -86,7 +88,7 @@ uniform float beOverlapMax;     // cap of its band, data units (the Overlap arra
     float r = length(gl_FragCoord.xy + beFragOffset - beViewCenter);
     beKeep = beViewSmooth > 0.0 ? smoothstep(beViewRadius, beViewRadius + beViewSmooth, r)
                                 : step(beViewRadius, r);
-    if (!gl_FrontFacing)
+    if (!beOuter)
     {
       beKeep = step(0.5, beKeep); // (folds: removed or kept, never partly, see beCutWall)
     }
@@ -100,7 +102,7 @@ uniform float beOverlapMax;     // cap of its band, data units (the Overlap arra
     }
   }
   // (a fold's inner side is removed outright, whatever CutawayOpacity: see beCutWall)
-  float beAlpha = mix(gl_FrontFacing ? beCutOpacity : 0.0, 1.0, beKeep);
+  float beAlpha = mix(beOuter ? beCutOpacity : 0.0, 1.0, beKeep);
 #ifdef BE_OVERLAP
   if (beMarkOverlap != 0 && beOverlapV < 1e19)
   {
@@ -139,11 +141,11 @@ uniform float beOverlapMax;     // cap of its band, data units (the Overlap arra
       float facing = abs(dot(beN, beV));
       float lo = max(beFacing - beFacingSmooth, 0.0);
       float cut = beFacing > lo ? smoothstep(lo, beFacing, facing) : step(beFacing, facing);
-      if (!gl_FrontFacing)
+      if (!beOuter)
       {
         cut = step(0.5, cut); // (folds: removed or kept, never partly, see beCutWall)
       }
-      beAlpha *= mix(1.0, gl_FrontFacing ? beCutOpacity : 0.0, cut);
+      beAlpha *= mix(1.0, beOuter ? beCutOpacity : 0.0, cut);
       // as in the other cuts, what is cut away completely leaves no fragment (no layer for
       // depth peeling to peel)
       if (beAlpha <= 0.0 || beAlpha < beAlphaCut)

@@ -786,6 +786,45 @@ if cols.size:
     report("overlap outline on a sphere", outline_column=line, stray_pixels=stray)
     betest.check(stray <= 3, "overlap outline: %d blue or dark pixels more than 25 px left of the "
                  "outline (column %.0f): specks along the contour" % (stray, line))
+Hide(ov, other_view)
+# Which wall is the outer one comes from the surface, not from an assumption: a closed
+# surface wound inward (ReverseSense: cells and normals), and the outward sphere mirrored by
+# the display (Scale -1 in x: its outer wall then shows as back faces), are opened by the view
+# cuts as the outward sphere is. (Both cuts acted on front faces only: on these they opened
+# nothing, the red core did not show.) An open surface counts as outward: the hemisphere
+# facing the camera.
+Show(core, other_view)
+other_view.CameraPosition = [0, -dist, 0]
+other_view.CameraFocalPoint = [0, 0, 0]
+other_view.CameraViewUp = [0, 0, 1]
+inward = ReverseSense(Input=globe, ReverseCells=1, ReverseNormals=1)
+half = Clip(Input=globe, ClipType="Plane", Crinkleclip=0)
+half.ClipType.Origin = [0, 0, 0]
+half.ClipType.Normal = [0, 1, 0]
+half = ExtractSurface(Input=half)
+centre = disc(W // 2, H // 2, 0.15 * H)
+for name, src, scale in (("inward", inward, [1, 1, 1]), ("mirrored", globe, [-1, 1, 1]),
+                         ("hemisphere", half, [1, 1, 1])):
+    for cut in ("ViewCenter", "ViewVector"):
+        if mode == "mpi" and name == "mirrored" and cut == "ViewVector":
+            # (partly transparent: with 2 ranks ParaView's ordered compositing sorts the ranks
+            # by their data's bounds, without the display's Scale: mirrored, half the image
+            # comes in the wrong order. Its own Surface at Opacity 0.5 shows the same.)
+            continue
+        wd = Show(src, other_view)
+        wd.SetRepresentationType("Fiber Hull")
+        wd.ColorArrayName = ["POINTS", ""]
+        wd.AmbientColor = wd.DiffuseColor = list(HULL)
+        wd.Scale = scale
+        wd.CutawayMode, wd.CutawayRadius, wd.CutawaySmoothness, wd.FacingThreshold = cut, 0.2, 0.0, 0.8
+        img = other_shot("%s_%s" % (name, cut.lower()))
+        Hide(src, other_view)
+        wd.Scale = [1, 1, 1]
+        report("%s sphere, %s" % (name, cut), red_centre=red(img)[centre].mean())
+        betest.check(red(img)[centre].mean() > 0.9, "%s sphere, %s: the cut should open the outer wall "
+                     "(red core at the centre), got %.2f red" % (name, cut, red(img)[centre].mean()))
+Hide(core, other_view)
+
 # An unstructured grid (a hull thresholded, or read from a .vtu) is a Fiber Hull too: its
 # outer surface, cut like the surface's (the type was offered for surfaces only).
 grid = Tetrahedralize(Input=globe)
