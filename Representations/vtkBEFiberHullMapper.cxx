@@ -1,13 +1,12 @@
 #include "vtkBEFiberHullMapper.h"
 
+#include "vtkBEDataLeaves.h"
 #include "vtkBEFiberHullMapperHelper.h"
 #include "vtkBEFiberHullSilhouetteMapper.h"
 
 #include "vtkActor.h"
 #include "vtkCellArray.h"
 #include "vtkCellArrayIterator.h"
-#include "vtkCompositeDataIterator.h"
-#include "vtkCompositeDataSet.h"
 #include "vtkMatrix4x4.h"
 #include "vtkObjectFactory.h"
 #include "vtkPoints.h"
@@ -158,24 +157,7 @@ namespace
 template <typename F>
 void ForEachTriangle(vtkDataObject* d, F&& f)
 {
-  std::vector<vtkPolyData*> leaves;
-  if (auto* pd = vtkPolyData::SafeDownCast(d))
-  {
-    leaves.push_back(pd);
-  }
-  else if (auto* cd = vtkCompositeDataSet::SafeDownCast(d))
-  {
-    vtkSmartPointer<vtkCompositeDataIterator> it;
-    it.TakeReference(cd->NewIterator());
-    for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
-    {
-      if (auto* leaf = vtkPolyData::SafeDownCast(it->GetCurrentDataObject()))
-      {
-        leaves.push_back(leaf);
-      }
-    }
-  }
-  for (vtkPolyData* pd : leaves)
+  for (vtkPolyData* pd : vtkBEDataLeaves<vtkPolyData>(d))
   {
     vtkPoints* pts = pd->GetPoints();
     if (!pts)

@@ -1,4 +1,5 @@
 #include "vtkBEFiberHullSilhouetteMapper.h"
+#include "vtkBEDataLeaves.h"
 
 #include "vtkBEFiberHullMapper.h"
 #include "vtkBEFiberHullOverlayActor.h"
@@ -1061,24 +1062,8 @@ void vtkBEFiberHullSilhouetteMapper::ScreenRectangle(vtkRenderer* ren, vtkDataOb
   // tighter than the projected bounding box, whose corners lie off the surface. Above this
   // many points (a few ms per frame) the box's eight corners serve instead.
   constexpr vtkIdType maxPoints = 500000;
-  std::vector<vtkPointSet*> sets;
+  const std::vector<vtkPointSet*> sets = vtkBEDataLeaves<vtkPointSet>(data);
   vtkIdType total = 0;
-  if (auto* pset = vtkPointSet::SafeDownCast(data))
-  {
-    sets.push_back(pset);
-  }
-  else if (auto* cds = vtkCompositeDataSet::SafeDownCast(data))
-  {
-    vtkSmartPointer<vtkCompositeDataIterator> it;
-    it.TakeReference(cds->NewIterator());
-    for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
-    {
-      if (auto* ps = vtkPointSet::SafeDownCast(it->GetCurrentDataObject()))
-      {
-        sets.push_back(ps);
-      }
-    }
-  }
   for (vtkPointSet* ps : sets)
   {
     total += ps->GetNumberOfPoints();
