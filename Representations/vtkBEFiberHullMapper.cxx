@@ -211,16 +211,20 @@ int vtkBEFiberHullMapper::DataOrientation()
   // same volume from anywhere, an open one does not (then it counts as outward).
   double lo[3] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
   double hi[3] = { -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX };
-  ForEachTriangle(d, [&](const double* a, const double* b, const double* c) {
-    for (const double* p : { a, b, c })
+  for (vtkPolyData* pd : vtkBEDataLeaves<vtkPolyData>(d))
+  {
+    if (pd->GetNumberOfPoints() == 0)
     {
-      for (int k = 0; k < 3; ++k)
-      {
-        lo[k] = std::min(lo[k], p[k]);
-        hi[k] = std::max(hi[k], p[k]);
-      }
+      continue;
     }
-  });
+    double b[6];
+    pd->GetBounds(b); // (cached by the data)
+    for (int k = 0; k < 3; ++k)
+    {
+      lo[k] = std::min(lo[k], b[2 * k]);
+      hi[k] = std::max(hi[k], b[2 * k + 1]);
+    }
+  }
   double vol[2] = { 0.0, 0.0 };
   double scale = 0.0; // (the sum of the terms' sizes: what rounding is relative to)
   ForEachTriangle(d, [&](const double* a, const double* b, const double* c) {
